@@ -1,0 +1,31 @@
+# Generates the C++ types of every topic from the IDL at build time (never committed).
+set(TENTACLE_IDL header emg control actuation detection tentacle haptics calibration health)
+set(gen_dir ${CMAKE_BINARY_DIR}/generated/tentacle_msgs)
+file(MAKE_DIRECTORY ${gen_dir})
+
+set(all_idl)
+foreach(name ${TENTACLE_IDL})
+  list(APPEND all_idl ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl)
+endforeach()
+
+set(gen_srcs)
+foreach(name ${TENTACLE_IDL})
+  set(outs ${gen_dir}/${name}.h ${gen_dir}/${name}.cxx
+           ${gen_dir}/${name}PubSubTypes.h ${gen_dir}/${name}PubSubTypes.cxx)
+  add_custom_command(
+    OUTPUT ${outs}
+    COMMAND ${FASTDDSGEN} -cs -replace -I ${CMAKE_CURRENT_SOURCE_DIR} -d ${gen_dir}
+            ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl > ${gen_dir}/${name}.log
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl ${CMAKE_CURRENT_SOURCE_DIR}/header.idl
+    COMMENT "fastddsgen ${name}.idl"
+    VERBATIM)
+  list(APPEND gen_srcs ${gen_dir}/${name}.cxx ${gen_dir}/${name}PubSubTypes.cxx)
+endforeach()
+
+add_library(tentacle_msgs STATIC ${gen_srcs})
+add_library(tentacle::msgs ALIAS tentacle_msgs)
+target_include_directories(tentacle_msgs SYSTEM PUBLIC ${gen_dir})
+target_link_libraries(tentacle_msgs PUBLIC fastcdr fastrtps)
+# Generated code: not ours to warn about.
+target_compile_options(tentacle_msgs PRIVATE -w)
+set_target_properties(tentacle_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)

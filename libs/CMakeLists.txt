@@ -1,0 +1,3 @@
+add_subdirectory(telemetry)
+add_subdirectory(transport)
+add_subdirectory(app)

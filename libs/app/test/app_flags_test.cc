@@ -1,0 +1,69 @@
+// Unit tests of the shared command-line parser.
+#include <gtest/gtest.h>
+
+#include "tentacle/app/app.h"
+
+namespace tentacle::app {
+namespace {
+
+TEST(Flags, ParsesBothSpellingsAndSwitches) {
+  Flags flags;
+  std::string name;
+  int count = 0;
+  double rate = 0;
+  bool once = false;
+  flags.AddString("name", "", &name);
+  flags.AddInt("count", "", &count);
+  flags.AddDouble("rate", "", &rate);
+  flags.AddBool("once", "", &once);
+  const char* argv[] = {"prog", "--name", "sensing", "--count=7", "--rate", "2.5", "--once"};
+  EXPECT_EQ(flags.Parse(7, argv), "");
+  EXPECT_EQ(name, "sensing");
+  EXPECT_EQ(count, 7);
+  EXPECT_DOUBLE_EQ(rate, 2.5);
+  EXPECT_TRUE(once);
+}
+
+TEST(Flags, ErrorsNameTheFlag) {
+  Flags flags;
+  int count = 0;
+  double rate = 0;
+  bool once = false;
+  flags.AddInt("count", "", &count);
+  flags.AddDouble("rate", "", &rate);
+  flags.AddBool("once", "", &once);
+  const char* unknown[] = {"prog", "--bogus", "1"};
+  EXPECT_NE(flags.Parse(3, unknown).find("--bogus"), std::string::npos);
+  const char* bad_int[] = {"prog", "--count", "seven"};
+  EXPECT_NE(flags.Parse(3, bad_int).find("--count"), std::string::npos);
+  const char* nan[] = {"prog", "--rate", "nan"};
+  EXPECT_NE(flags.Parse(3, nan).find("--rate"), std::string::npos);
+  const char* missing[] = {"prog", "--count"};
+  EXPECT_NE(flags.Parse(2, missing).find("needs a value"), std::string::npos);
+  const char* switch_value[] = {"prog", "--once=yes"};
+  EXPECT_NE(flags.Parse(2, switch_value).find("takes no value"), std::string::npos);
+  const char* stray[] = {"prog", "extra"};
+  EXPECT_NE(flags.Parse(2, stray).find("extra"), std::string::npos);
+}
+
+TEST(Flags, PositionalWhenAllowed) {
+  Flags flags;
+  std::vector<std::string> rest;
+  flags.AllowPositional("MANIFEST", "", &rest);
+  const char* argv[] = {"prog", "a.txt", "b.txt"};
+  EXPECT_EQ(flags.Parse(3, argv), "");
+  ASSERT_EQ(rest.size(), 2u);
+  EXPECT_EQ(rest[1], "b.txt");
+}
+
+TEST(Flags, UsageListsEveryFlagWithDefault) {
+  Flags flags;
+  int count = 3;
+  flags.AddInt("count", "how many", &count);
+  std::string usage = flags.Usage("prog", "Does things.");
+  EXPECT_NE(usage.find("--count N"), std::string::npos);
+  EXPECT_NE(usage.find("(default: 3)"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace tentacle::app

@@ -1,0 +1,223 @@
+// In-process DDS tests of the transport on their own domain (61): header filling, delivery,
+// latency and loss figures, deadline accounting, health publication, XML profile handling.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include "tentacle/transport/clock.h"
+#include "tentacle/transport/writer.h"
+
+namespace tentacle::transport {
+namespace {
+
+constexpr int kDomain = 61;
+
+NodeOptions Options(const std::string& name) {
+  NodeOptions options;
+  options.name = name;
+  options.domain_id = kDomain;
+  options.transport = "local";
+  options.health_period = std::chrono::milliseconds(200);
+  return options;
+}
+
+const EndpointSnapshot* Find(const std::vector<EndpointSnapshot>& snaps, std::string_view topic,
+                             EndpointRole role) {
+  for (const auto& snap : snaps) {
+    if (snap.topic == topic && snap.role == role) return &snap;
+  }
+  return nullptr;
+}
+
+TEST(Transport, DeliversWithHeaderAndMeasuresLatency) {
+  Node pub_node(Options("inproc-pub"));
+  Node sub_node(Options("inproc-sub"));
+  std::mutex mutex;
+  std::vector<msg::EmgFrame> received;
+  std::vector<ReceiveInfo> infos;
+  auto reader = sub_node.CreateReader<msg::EmgFrame>(
+      topic::kEmgRaw, [&](const msg::EmgFrame& frame, const ReceiveInfo& info) {
+        std::lock_guard<std::mutex> lock(mutex);
+        received.push_back(frame);
+        infos.push_back(info);
+      });
+  auto writer = pub_node.CreateWriter<msg::EmgFrame>(topic::kEmgRaw);
+  ASSERT_TRUE(writer->WaitForMatched(1, std::chrono::seconds(10)));
+  ASSERT_TRUE(reader->WaitForMatched(1, std::chrono::seconds(10)));
+
+  msg::EmgFrame frame;
+  frame.channel_count(1);
+  const std::int64_t origin = RealtimeNs() - 5'000'000;  // acquired 5 ms ago
+  for (int i = 0; i < 200; ++i) {
+    frame.samples_raw()[0] = static_cast<std::uint16_t>(i);
+    ASSERT_TRUE(writer->Write(frame, origin));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  for (int i = 0; i < 200; ++i) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (received.size() == 200) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::lock_guard<std::mutex> lock(mutex);
+  ASSERT_EQ(received.size(), 200u);
+  for (std::size_t i = 0; i < received.size(); ++i) {
+    EXPECT_EQ(received[i].header().source_id(), "inproc-pub");
+    EXPECT_EQ(received[i].header().sequence_number(), i + 1);
+    EXPECT_EQ(received[i].header().origin_time_ns(), origin);
+    EXPECT_EQ(received[i].samples_raw()[0], i);
+    EXPECT_GT(infos[i].latency_us, 0.0);
+    EXPECT_LT(infos[i].latency_us, 1e6);
+    EXPECT_GE(infos[i].chain_latency_us, 5000.0);
+    EXPECT_EQ(infos[i].lost_before, 0u);
+  }
+  auto snaps = sub_node.Snapshot();
+  const EndpointSnapshot* r = Find(snaps, topic::kEmgRaw, EndpointRole::kReader);
+  ASSERT_NE(r, nullptr);
+  EXPECT_EQ(r->samples_total, 200u);
+  EXPECT_EQ(r->samples_lost_total, 0u);
+  EXPECT_GT(r->latency_p50_us, 0.0);
+  EXPECT_GE(r->latency_p99_us, r->latency_p50_us);
+  EXPECT_GE(r->latency_max_us, r->latency_p99_us);
+  EXPECT_GE(r->chain_latency_p50_us, 5000.0);
+  EXPECT_EQ(r->matched, 1u);
+  EXPECT_EQ(r->alive_writers, 1u);
+  EXPECT_DOUBLE_EQ(r->deadline_ms, 2.0);
+}
+
+TEST(Transport, CountsDeadlineMissesOfAPauseOnBothSides) {
+  Node pub_node(Options("inproc-pause-pub"));
+  Node sub_node(Options("inproc-pause-sub"));
+  std::atomic<int> count{0};
+  auto reader = sub_node.CreateReader<msg::EmgFrame>(
+      topic::kEmgRaw, [&](const msg::EmgFrame&, const ReceiveInfo&) { ++count; });
+  auto writer = pub_node.CreateWriter<msg::EmgFrame>(topic::kEmgRaw);
+  ASSERT_TRUE(reader->WaitForMatched(1, std::chrono::seconds(10)));
+  msg::EmgFrame frame;
+  auto publish_for = [&](int n) {
+    auto next = std::chrono::steady_clock::now();
+    for (int i = 0; i < n; ++i) {
+      writer->Write(frame);
+      next += std::chrono::microseconds(1000);
+      std::this_thread::sleep_until(next);
+    }
+  };
+  publish_for(50);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the pause
+  publish_for(50);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  auto w = Find(pub_node.Snapshot(), topic::kEmgRaw, EndpointRole::kWriter);
+  auto r = Find(sub_node.Snapshot(), topic::kEmgRaw, EndpointRole::kReader);
+  ASSERT_NE(w, nullptr);
+  ASSERT_NE(r, nullptr);
+  // A 100 ms gap under a 2 ms deadline is about 50 missed periods; the open gap since the last
+  // write (about 50 ms) adds about 25 more until the next snapshot.
+  EXPECT_GE(w->deadline_missed_total, 45u + 20u);
+  EXPECT_LE(w->deadline_missed_total, 95u);
+  EXPECT_GE(r->deadline_missed_total, 45u + 20u);
+  EXPECT_LE(r->deadline_missed_total, 95u);
+}
+
+TEST(Transport, HealthSamplesCarryEndpointFigures) {
+  Node pub_node(Options("inproc-health-pub"));
+  Node monitor_node(Options("inproc-health-monitor"));
+  std::mutex mutex;
+  std::vector<msg::Health> healths;
+  EndpointOptions quiet;
+  quiet.report_health = false;
+  auto health_reader = monitor_node.CreateReader<msg::Health>(
+      topic::kHealth,
+      [&](const msg::Health& health, const ReceiveInfo&) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (health.process() == "inproc-health-pub") healths.push_back(health);
+      },
+      quiet);
+  auto writer = pub_node.CreateWriter<msg::TentacleState>(topic::kTentacleState);
+  msg::TentacleState state;
+  for (int i = 0; i < 60; ++i) {
+    writer->Write(state);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::lock_guard<std::mutex> lock(mutex);
+  ASSERT_GE(healths.size(), 3u);
+  const msg::Health& last = healths.back();
+  EXPECT_EQ(last.pid(), static_cast<int32_t>(getpid()));
+  ASSERT_EQ(last.endpoints().size(), 1u);  // the health writer itself is not listed
+  EXPECT_EQ(last.endpoints()[0].topic(), std::string(topic::kTentacleState));
+  EXPECT_EQ(last.endpoints()[0].role(), msg::ROLE_WRITER);
+  EXPECT_NEAR(last.endpoints()[0].rate_hz(), 50.0, 15.0);
+  EXPECT_NEAR(last.endpoints()[0].deadline_ms(), 100.0, 1e-3);
+}
+
+TEST(Transport, KeyedInstancesAreUnregisteredOnDestruction) {
+  Node pub_node(Options("inproc-keyed-pub"));
+  Node sub_node(Options("inproc-keyed-sub"));
+  std::atomic<int> count{0};
+  auto reader = sub_node.CreateReader<msg::MotorState>(
+      topic::kMotorState, [&](const msg::MotorState&, const ReceiveInfo&) { ++count; });
+  {
+    auto writer = pub_node.CreateWriter<msg::MotorState>(topic::kMotorState);
+    ASSERT_TRUE(reader->WaitForMatched(1, std::chrono::seconds(10)));
+    msg::MotorState state;
+    for (int i = 0; i < 40; ++i) {
+      state.motor_id(static_cast<std::uint8_t>(1 + i % 2));
+      writer->Write(state);
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  // After a clean shutdown the silent instances must not keep counting deadline misses.
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  auto before = Find(sub_node.Snapshot(), topic::kMotorState, EndpointRole::kReader);
+  ASSERT_NE(before, nullptr);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  auto after = Find(sub_node.Snapshot(), topic::kMotorState, EndpointRole::kReader);
+  ASSERT_NE(after, nullptr);
+  EXPECT_EQ(count.load(), 40);
+  EXPECT_EQ(after->deadline_missed_total, before->deadline_missed_total);
+}
+
+TEST(Transport, MalformedProfileIsAStartupError) {
+  const std::string path = ::testing::TempDir() + "/malformed_profiles.xml";
+  {
+    std::ofstream out(path);
+    out << "<?xml version=\"1.0\"?><dds><profiles><participant profile_name=\"x\">"
+        << "<rtps><builtin></rtps></profiles>";  // unbalanced
+  }
+  NodeOptions options = Options("inproc-bad-profile");
+  options.profiles_file = path;
+  try {
+    Node node(options);
+    FAIL() << "a malformed profile must not be accepted";
+  } catch (const TransportError& error) {
+    EXPECT_NE(std::string(error.what()).find("malformed"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find(path), std::string::npos) << error.what();
+  }
+  options.profiles_file = ::testing::TempDir() + "/does_not_exist.xml";
+  EXPECT_THROW(Node node(options), TransportError);
+}
+
+TEST(Transport, BadOptionsAreErrors) {
+  NodeOptions options = Options("inproc-bad");
+  options.transport = "carrier-pigeon";
+  try {
+    Node node(options);
+    FAIL();
+  } catch (const TransportError& error) {
+    EXPECT_NE(std::string(error.what()).find("carrier-pigeon"), std::string::npos);
+  }
+  options = Options("inproc-bad");
+  options.domain_id = 500;
+  EXPECT_THROW(Node node(options), TransportError);
+  options = Options("");
+  EXPECT_THROW(Node node(options), TransportError);
+}
+
+}  // namespace
+}  // namespace tentacle::transport
