@@ -1,1 +1,4 @@
-
+# tentacle-bench-transport: one-way latency and loss between two processes, through the transport
+# library and through the bare Fast DDS API with identical QoS (see bench_transport.cc).
+tentacle_cc_binary(NAME tentacle-bench-transport SRCS bench_transport.cc
+  DEPS tentacle::app nlohmann_json::nlohmann_json fastrtps)

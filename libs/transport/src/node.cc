@@ -46,6 +46,7 @@
 #include "tentacle/telemetry/sequence_tracker.h"
 #include "tentacle/transport/clock.h"
 #include "tentacle/transport/endpoint.h"
+#include "tentacle/transport/health_translate.h"
 #include "tentacle/transport/node.h"
 #include "tentacle/transport/qos_convert.h"
 
@@ -670,37 +671,17 @@ struct HealthReporter {
 };
 
 void HealthReporter::Publish(std::int64_t mono_ns) {
-  msg::Health health;
-  health.process(node->name());
+  telemetry::ProcessHealth report;
+  report.process = node->name();
   char host[64] = {0};
   gethostname(host, sizeof(host) - 1);
-  health.host(host);
-  health.pid(static_cast<int32_t>(getpid()));
-  health.uptime_s(static_cast<float>(static_cast<double>(mono_ns - start_mono_ns) / 1e9));
-  health.report_interval_s(static_cast<float>(period.count()) / 1000.0F);
-  for (const EndpointSnapshot& snap : node->Snapshot()) {
-    if (health.endpoints().size() >= 64) break;
-    msg::EndpointHealth entry;
-    entry.topic(snap.topic);
-    entry.role(snap.role == EndpointRole::kWriter ? msg::ROLE_WRITER : msg::ROLE_READER);
-    entry.deadline_ms(static_cast<float>(snap.deadline_ms));
-    entry.rate_hz(static_cast<float>(snap.rate_hz));
-    entry.samples_total(snap.samples_total);
-    entry.latency_p50_us(static_cast<float>(snap.latency_p50_us));
-    entry.latency_p99_us(static_cast<float>(snap.latency_p99_us));
-    entry.latency_max_us(static_cast<float>(snap.latency_max_us));
-    entry.chain_latency_p50_us(static_cast<float>(snap.chain_latency_p50_us));
-    entry.chain_latency_p99_us(static_cast<float>(snap.chain_latency_p99_us));
-    entry.chain_latency_max_us(static_cast<float>(snap.chain_latency_max_us));
-    entry.deadline_missed_total(snap.deadline_missed_total);
-    entry.deadline_missed_last_s(snap.deadline_missed_last_s);
-    entry.dds_deadline_missed_total(snap.dds_deadline_missed_total);
-    entry.samples_lost_total(snap.samples_lost_total);
-    entry.matched(snap.matched);
-    entry.alive_writers(snap.alive_writers);
-    entry.liveliness_lost_total(snap.liveliness_lost_total);
-    health.endpoints().push_back(std::move(entry));
-  }
+  report.host = host;
+  report.pid = getpid();
+  report.uptime_s = static_cast<double>(mono_ns - start_mono_ns) / 1e9;
+  report.report_interval_s = static_cast<double>(period.count()) / 1000.0;
+  report.endpoints = node->Snapshot();
+  msg::Health health;
+  ToHealthMsg(report, health);
   writer->Write(&health, 0);
 }
 

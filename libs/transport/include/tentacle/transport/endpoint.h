@@ -7,10 +7,13 @@
 #include <memory>
 #include <string>
 
-#include "tentacle/transport/endpoint_stats.h"
+#include "tentacle/telemetry/endpoint_stats.h"
 #include "tentacle/transport/qos_table.h"
 
 namespace tentacle::transport::detail {
+
+using telemetry::EndpointSnapshot;
+using telemetry::ReceiveInfo;
 
 class WriterCore {
  public:

@@ -16,7 +16,7 @@
 #include <string_view>
 #include <vector>
 
-#include "tentacle/transport/endpoint_stats.h"
+#include "tentacle/telemetry/endpoint_stats.h"
 #include "tentacle/transport/qos_table.h"
 
 namespace tentacle::msg {
@@ -24,6 +24,10 @@ class Header;
 }
 
 namespace tentacle::transport {
+
+using telemetry::EndpointRole;
+using telemetry::EndpointSnapshot;
+using telemetry::ReceiveInfo;
 
 /// Any failure to set up the transport; the message names what was wrong.
 class TransportError : public std::runtime_error {

@@ -1,10 +1,12 @@
-// What the transport measures on every writer and reader, as plain values.
+// What the transport measures on every writer and reader, as plain values (no DDS types), so
+// the monitor and the tests can work with them without a network.
 #pragma once
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
-namespace tentacle::transport {
+namespace tentacle::telemetry {
 
 enum class EndpointRole { kWriter, kReader };
 
@@ -26,6 +28,16 @@ struct EndpointSnapshot {
   std::uint32_t liveliness_lost_total = 0;
 };
 
+/// One health report of one process: what the tentacle/health topic carries.
+struct ProcessHealth {
+  std::string process;
+  std::string host;
+  std::int64_t pid = 0;
+  double uptime_s = 0.0;
+  double report_interval_s = 1.0;
+  std::vector<EndpointSnapshot> endpoints;
+};
+
 /// What a reader knows about one received sample, passed to the callback with it.
 struct ReceiveInfo {
   std::int64_t receive_time_ns = 0;   ///< CLOCK_REALTIME at reception
@@ -35,4 +47,4 @@ struct ReceiveInfo {
   std::uint64_t publication_id = 0;   ///< stable id of the writer that sent it
 };
 
-}  // namespace tentacle::transport
+}  // namespace tentacle::telemetry

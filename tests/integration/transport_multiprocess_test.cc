@@ -1,0 +1,170 @@
+// Multi-process transport test on loopback (domain 62): a 1 kHz publisher under a 2 ms deadline,
+// a subscriber and the monitor, each its own process. Pausing the publisher for 100 ms
+// (SIGSTOP) must show up as about 50 missed deadlines on both sides and in the monitor's JSON;
+// killing it (SIGKILL) must show it gone in the monitor within one second.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "process.h"
+
+namespace tentacle::testing {
+namespace {
+
+using nlohmann::json;
+using std::chrono::milliseconds;
+
+constexpr const char* kDomain = "62";
+
+const json* FindEndpoint(const json& snapshot, const std::string& process,
+                         const std::string& topic, const std::string& role) {
+  for (const auto& p : snapshot["processes"]) {
+    if (p["process"] != process) continue;
+    for (const auto& e : p["endpoints"]) {
+      if (e["topic"] == topic && e["role"] == role) return &e;
+    }
+  }
+  return nullptr;
+}
+
+const json* FindProcess(const json& snapshot, const std::string& process) {
+  for (const auto& p : snapshot["processes"]) {
+    if (p["process"] == process) return &p;
+  }
+  return nullptr;
+}
+
+class Monitor {
+ public:
+  Monitor()
+      : process_(BinPath("tentacle-monitor"),
+                 {"--domain", kDomain, "--json", "--interval-ms", "50", "--log-level", "warn"}) {}
+
+  /// The newest snapshot printed so far (older pending ones are skipped).
+  std::optional<json> Latest() {
+    auto line = process_.DrainToLatest();
+    if (!line) line = process_.NextLine(milliseconds(2000));
+    if (!line) return std::nullopt;
+    json snapshot = json::parse(*line, nullptr, false);
+    if (snapshot.is_discarded()) return std::nullopt;
+    return snapshot;
+  }
+
+  /// The next snapshot for which `predicate` holds, within `timeout`.
+  std::optional<json> WaitFor(const std::function<bool(const json&)>& predicate,
+                              milliseconds timeout) {
+    std::optional<json> found;
+    process_.WaitForLine(
+        [&](const std::string& line) {
+          json snapshot = json::parse(line, nullptr, false);
+          if (snapshot.is_discarded() || !predicate(snapshot)) return false;
+          found = std::move(snapshot);
+          return true;
+        },
+        timeout);
+    return found;
+  }
+
+ private:
+  ChildProcess process_;
+};
+
+std::uint64_t Missed(const json& snapshot, const std::string& process, const std::string& role) {
+  const json* e = FindEndpoint(snapshot, process, "tentacle/emg/raw", role);
+  return e == nullptr ? 0 : (*e)["deadline_missed_total"].get<std::uint64_t>();
+}
+
+// Health reports come once per second: two periods later, the newest snapshot carries figures
+// of everything that happened before the wait.
+json SettledSnapshot(Monitor& monitor) {
+  std::this_thread::sleep_for(milliseconds(2200));
+  auto snapshot = monitor.Latest();
+  EXPECT_TRUE(snapshot.has_value());
+  return snapshot.value_or(json::object());
+}
+
+TEST(TransportMultiprocess, PauseCountsMissesAndKillShowsGone) {
+  const std::vector<std::string> common = {"--domain", kDomain, "--log-level", "warn"};
+  Monitor monitor;
+  std::vector<std::string> sub_args = common;
+  ChildProcess subscriber(BinPath("tentacle-demo-relay"), sub_args);
+  std::vector<std::string> pub_args = common;
+  pub_args.insert(pub_args.end(), {"--rate", "1000"});
+  ChildProcess publisher(BinPath("tentacle-demo-source"), pub_args);
+
+  // Both processes alive, data flowing at about 1 kHz.
+  auto flowing = monitor.WaitFor(
+      [](const json& s) {
+        const json* r = FindEndpoint(s, "demo-relay", "tentacle/emg/raw", "reader");
+        const json* w = FindEndpoint(s, "demo-source", "tentacle/emg/raw", "writer");
+        return r != nullptr && w != nullptr && (*r)["rate_hz"].get<double>() > 900 &&
+               (*w)["rate_hz"].get<double>() > 900 && (*r)["alive_writers"] == 1;
+      },
+      milliseconds(20000));
+  ASSERT_TRUE(flowing.has_value()) << "no 1 kHz flow seen by the monitor";
+
+  // A control window as long as the pause window, to know the steady-state misses here.
+  json before_control = SettledSnapshot(monitor);
+  json after_control = SettledSnapshot(monitor);
+  const std::uint64_t control_sub = Missed(after_control, "demo-relay", "reader") -
+                                    Missed(before_control, "demo-relay", "reader");
+  const std::uint64_t control_pub = Missed(after_control, "demo-source", "writer") -
+                                    Missed(before_control, "demo-source", "writer");
+
+  ASSERT_TRUE(publisher.Signal(SIGSTOP));
+  std::this_thread::sleep_for(milliseconds(100));
+  ASSERT_TRUE(publisher.Signal(SIGCONT));
+  json after_pause = SettledSnapshot(monitor);
+  const std::uint64_t pause_sub =
+      Missed(after_pause, "demo-relay", "reader") - Missed(after_control, "demo-relay", "reader");
+  const std::uint64_t pause_pub = Missed(after_pause, "demo-source", "writer") -
+                                  Missed(after_control, "demo-source", "writer");
+  std::printf("steady-state misses per window: subscriber %llu, publisher %llu\n",
+              static_cast<unsigned long long>(control_sub),
+              static_cast<unsigned long long>(control_pub));
+  std::printf("misses in the window with the 100 ms pause: subscriber %llu, publisher %llu\n",
+              static_cast<unsigned long long>(pause_sub),
+              static_cast<unsigned long long>(pause_pub));
+  // 100 ms under a 2 ms deadline: 50 periods (the pause is at least 100 ms, so at least 45 after
+  // rounding of the gap edges), plus what the machine's own jitter causes in such a window.
+  EXPECT_GE(pause_sub, 45u);
+  EXPECT_LE(pause_sub, 60u + 2 * control_sub);
+  EXPECT_GE(pause_pub, 45u);
+  EXPECT_LE(pause_pub, 60u + 2 * control_pub);
+  // The monitor's JSON carries the figures the processes measured: the same object checked.
+  EXPECT_EQ((*FindProcess(after_pause, "demo-source"))["state"], "alive");
+
+  // SIGKILL: gone within one second in the monitor.
+  ASSERT_TRUE(publisher.Signal(SIGKILL));
+  const auto killed_at = std::chrono::steady_clock::now();
+  auto gone = monitor.WaitFor(
+      [](const json& s) {
+        const json* p = FindProcess(s, "demo-source");
+        return p != nullptr && (*p)["state"] == "gone";
+      },
+      milliseconds(5000));
+  const double seen_after_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - killed_at).count();
+  ASSERT_TRUE(gone.has_value()) << "the killed publisher was never shown as gone";
+  std::printf("killed publisher shown as gone after %.3f s\n", seen_after_s);
+  EXPECT_LT(seen_after_s, 1.0);
+  // The subscriber is still alive and sees no alive writer any more.
+  auto lonely = monitor.WaitFor(
+      [](const json& s) {
+        const json* r = FindEndpoint(s, "demo-relay", "tentacle/emg/raw", "reader");
+        const json* p = FindProcess(s, "demo-relay");
+        return r != nullptr && p != nullptr && (*p)["state"] == "alive" &&
+               (*r)["alive_writers"] == 0;
+      },
+      milliseconds(5000));
+  EXPECT_TRUE(lonely.has_value());
+
+  EXPECT_EQ(subscriber.Stop(), 0);
+}
+
+}  // namespace
+}  // namespace tentacle::testing
