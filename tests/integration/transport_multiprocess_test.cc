@@ -105,7 +105,8 @@ TEST(TransportMultiprocess, PauseCountsMissesAndKillShowsGone) {
                (*w)["rate_hz"].get<double>() > 900 && (*r)["alive_writers"] == 1;
       },
       milliseconds(20000));
-  ASSERT_TRUE(flowing.has_value()) << "no 1 kHz flow seen by the monitor";
+  ASSERT_TRUE(flowing.has_value()) << "no 1 kHz flow seen by the monitor; last snapshot: "
+                                    << monitor.Latest().value_or(json()).dump();
 
   // A control window as long as the pause window, to know the steady-state misses here.
   json before_control = SettledSnapshot(monitor);

@@ -99,6 +99,7 @@ TEST(Transport, CountsDeadlineMissesOfAPauseOnBothSides) {
       topic::kEmgRaw, [&](const msg::EmgFrame&, const ReceiveInfo&) { ++count; });
   auto writer = pub_node.CreateWriter<msg::EmgFrame>(topic::kEmgRaw);
   ASSERT_TRUE(reader->WaitForMatched(1, std::chrono::seconds(10)));
+  ASSERT_TRUE(writer->WaitForMatched(1, std::chrono::seconds(10)));
   msg::EmgFrame frame;
   auto publish_for = [&](int n) {
     auto next = std::chrono::steady_clock::now();
@@ -164,6 +165,7 @@ TEST(Transport, KeyedInstancesAreUnregisteredOnDestruction) {
   {
     auto writer = pub_node.CreateWriter<msg::MotorState>(topic::kMotorState);
     ASSERT_TRUE(reader->WaitForMatched(1, std::chrono::seconds(10)));
+    ASSERT_TRUE(writer->WaitForMatched(1, std::chrono::seconds(10)));
     msg::MotorState state;
     for (int i = 0; i < 40; ++i) {
       state.motor_id(static_cast<std::uint8_t>(1 + i % 2));
@@ -201,6 +203,84 @@ TEST(Transport, MalformedProfileIsAStartupError) {
   }
   options.profiles_file = ::testing::TempDir() + "/does_not_exist.xml";
   EXPECT_THROW(Node node(options), TransportError);
+}
+
+// Each transport kind that stays on this machine delivers; "udp" is left out because it uses
+// every interface and tests talk over loopback only.
+class TransportKinds : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(TransportKinds, Delivers) {
+  NodeOptions pub_options = Options("inproc-kind-pub");
+  pub_options.transport = GetParam();
+  NodeOptions sub_options = Options("inproc-kind-sub");
+  sub_options.transport = GetParam();
+  Node pub_node(pub_options);
+  Node sub_node(sub_options);
+  EXPECT_EQ(TransportName(pub_node.transport()), GetParam());
+  std::atomic<int> count{0};
+  auto reader = sub_node.CreateReader<msg::Activation>(
+      topic::kActivation, [&](const msg::Activation&, const ReceiveInfo&) { ++count; });
+  auto writer = pub_node.CreateWriter<msg::Activation>(topic::kActivation);
+  ASSERT_TRUE(reader->WaitForMatched(1, std::chrono::seconds(10)));
+  ASSERT_TRUE(writer->WaitForMatched(1, std::chrono::seconds(10)));
+  msg::Activation sample;
+  for (int i = 0; i < 50; ++i) {
+    writer->Write(sample);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  for (int i = 0; i < 200 && count.load() < 50; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_EQ(count.load(), 50);
+}
+
+INSTANTIATE_TEST_SUITE_P(Local, TransportKinds, ::testing::Values("local", "shm", "loopback"));
+
+TEST(Transport, XmlProfileNamedAfterTopicOverridesTheTable) {
+  const std::string path = ::testing::TempDir() + "/override_profiles.xml";
+  {
+    std::ofstream out(path);
+    out << R"(<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <data_writer profile_name="test/override">
+      <qos>
+        <deadline><period><sec>0</sec><nanosec>7000000</nanosec></period></deadline>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="test/override">
+      <qos>
+        <deadline><period><sec>0</sec><nanosec>7000000</nanosec></period></deadline>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+      </qos>
+    </data_reader>
+  </profiles>
+</dds>
+)";
+  }
+  NodeOptions options = Options("inproc-override");
+  options.profiles_file = path;
+  Node node(options);
+  auto writer = node.CreateWriter<msg::Activation>("test/override");
+  auto reader = node.CreateReader<msg::Activation>(
+      "test/override", [](const msg::Activation&, const ReceiveInfo&) {});
+  EXPECT_DOUBLE_EQ(writer->qos().deadline_ms, 7.0);
+  EXPECT_EQ(writer->qos().reliability, Reliability::kBestEffort);
+  EXPECT_DOUBLE_EQ(reader->qos().deadline_ms, 7.0);
+  // Topics without a profile keep the table's values.
+  auto raw = node.CreateWriter<msg::EmgFrame>(topic::kEmgRaw);
+  EXPECT_DOUBLE_EQ(raw->qos().deadline_ms, 2.0);
+  auto snaps = node.Snapshot();
+  auto w = Find(snaps, "test/override", EndpointRole::kWriter);
+  ASSERT_NE(w, nullptr);
+  EXPECT_DOUBLE_EQ(w->deadline_ms, 7.0);
+}
+
+TEST(Transport, TopicTypeMismatchIsAnError) {
+  Node node(Options("inproc-mismatch"));
+  auto writer = node.CreateWriter<msg::Activation>("test/mismatch");
+  EXPECT_THROW(node.CreateWriter<msg::EmgFrame>("test/mismatch"), TransportError);
 }
 
 TEST(Transport, BadOptionsAreErrors) {
