@@ -36,6 +36,8 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 if(TENTACLE_BUILD_TESTS)
