@@ -1,3 +1,5 @@
 add_subdirectory(demo)
 add_subdirectory(monitor)
 add_subdirectory(bench)
+add_subdirectory(emg_tool)
+add_subdirectory(detect_tool)

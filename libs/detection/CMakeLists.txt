@@ -1,0 +1,1 @@
+# (filled in by the detection library work)
