@@ -2,11 +2,13 @@
 // binary, two processes on one host: the parent publishes a small sample (EmgFrame, with the QoS
 // of tentacle/emg/raw) at a fixed rate and starts itself again as the subscriber, which takes
 // each sample, computes receive time minus source time on the shared CLOCK_REALTIME and counts
-// lost samples from a per-phase sequence number. The same run measures two phases one after the
-// other, each on its own topic and with fresh participants in both processes: first through the
-// transport library (Node, Writer, Reader), then through a hand-written program on the bare
-// Fast DDS DDS-layer API with the same QoS and the same participant transports. The subscriber
-// reports each phase on its stdout pipe; the parent prints one JSON line on stdout.
+// lost samples from a per-path sequence number. One run measures two paths, each on its own
+// topic: the transport library (Node, Writer, Reader) and a hand-written program on the bare
+// Fast DDS DDS-layer API with the same QoS and the same participant transports. By default the
+// two paths take turns in 1 s slices with the endpoints of both set up throughout, so that the
+// load of a shared machine falls on both alike; --schedule sequential measures the library,
+// then the bare program, each continuously and with fresh participants. The subscriber reports
+// on its stdout pipe; the parent prints one JSON line on stdout.
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -26,11 +28,15 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -42,10 +48,10 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
-#include <fastrtps/utils/IPLocator.h>
+
 #include <nlohmann/json.hpp>
+
+#include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
 
 #include "emgPubSubTypes.h"
@@ -66,10 +72,13 @@ using tentacle::msg::EmgFrame;
 // Topics of their own, so a rig running on the same domain never sees benchmark samples.
 const std::string kLibraryTopic = "tentacle/bench/library";
 const std::string kBareTopic = "tentacle/bench/bare";
-const std::string kLibraryPhase = "library";
-const std::string kBarePhase = "bare";
+const std::string kLibraryPath = "library";
+const std::string kBarePath = "bare";
 
 constexpr std::chrono::milliseconds kWarmUp{200};
+// Alternating schedule: each path publishes for kSlice, then rests while the other one does.
+constexpr std::chrono::seconds kSlice{1};
+constexpr std::chrono::milliseconds kSliceWarmUp{20};
 constexpr std::chrono::seconds kMatchTimeout{15};
 // After the last sample the subscriber waits this long for stragglers (reliable repairs come
 // with the 100 ms heartbeat) before it calls the rest lost.
@@ -79,7 +88,7 @@ constexpr std::chrono::seconds kReplyTimeout{10};
 constexpr std::chrono::seconds kReapTimeout{5};
 constexpr std::chrono::seconds kKillTimeout{2};
 constexpr double kCheckRatio = 1.10;
-constexpr double kMaxSamplesPerPhase = 10'000'000;  // keeps the subscriber's buffer bounded
+constexpr double kMaxSamplesPerPath = 10'000'000;  // keeps the subscriber's buffer bounded
 
 enum ExitCode : int { kOk = 0, kError = 1, kBadFlags = 2, kLost = 3, kCheckFailed = 4 };
 
@@ -227,6 +236,9 @@ class ChildProcess {
 
   pid_t pid() const { return pid_; }
   LineReader& out() { return reader_; }
+  /// True once the child has ended (it is reaped then); cheap enough to poll while publishing.
+  bool Exited() { return status_.has_value() || WaitExit(std::chrono::milliseconds(0)); }
+  int status() const { return status_.value_or(-1); }
   bool Send(const json& message) { return in_fd_ >= 0 && WriteLine(in_fd_, message); }
 
   /// Waits up to `grace` for the child to exit on its own, then terminates it; returns the
@@ -394,8 +406,7 @@ class BareParticipant {
       if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
         throw BenchError("bare: cannot register the EmgFrame type");
       }
-      topic_ = participant_->create_topic(topic_name, type.get_type_name(),
-                                          dds::TOPIC_QOS_DEFAULT);
+      topic_ = participant_->create_topic(topic_name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
       if (topic_ == nullptr) throw BenchError("bare: cannot create topic " + topic_name);
     } catch (...) {
       Destroy();
@@ -424,7 +435,7 @@ class BareParticipant {
 // ---------------------------------------------------------------------------------------------
 // Subscriber side.
 
-// Latencies and sequence accounting of one phase. Samples numbered 0 are warm-up and ignored.
+// Latencies and sequence accounting of one path. Samples numbered 0 are warm-up and ignored.
 class Collector {
  public:
   explicit Collector(std::size_t expected) { latencies_us_.reserve(expected + 16); }
@@ -475,9 +486,9 @@ class Collector {
   std::uint64_t out_of_order_ = 0;
 };
 
-class SubscriberPhase {
+class SubscriberPath {
  public:
-  virtual ~SubscriberPhase() = default;
+  virtual ~SubscriberPath() = default;
   virtual bool matched() const = 0;
   /// Figures of this path besides the collector's.
   virtual json Extra() const { return json::object(); }
@@ -485,7 +496,7 @@ class SubscriberPhase {
 
 // The receive time is taken where the application gets the sample: in the user callback for
 // the library (after its own bookkeeping), right after take for the bare program.
-class LibrarySubscriber final : public SubscriberPhase {
+class LibrarySubscriber final : public SubscriberPath {
  public:
   LibrarySubscriber(const Config& config, Collector* collector)
       : collector_(collector),
@@ -510,7 +521,7 @@ class LibrarySubscriber final : public SubscriberPhase {
   std::unique_ptr<transport::Reader<EmgFrame>> reader_;  // after node_: destroyed first
 };
 
-class BareSubscriber final : public SubscriberPhase, private dds::DataReaderListener {
+class BareSubscriber final : public SubscriberPath, private dds::DataReaderListener {
  public:
   BareSubscriber(const Config& config, Collector* collector)
       : collector_(collector), bare_(config, kBareTopic) {
@@ -551,9 +562,22 @@ class BareSubscriber final : public SubscriberPhase, private dds::DataReaderList
   dds::DataReader* reader_ = nullptr;
 };
 
-// The child: a small state machine driven by the parent's commands on stdin ("start" a phase,
-// "end" it after N samples, "quit"), replying with events on the pipe ("matched", "result",
-// "error"). EOF on stdin means the parent is gone.
+std::unique_ptr<SubscriberPath> MakeSubscriber(const std::string& path, const Config& config,
+                                               Collector* collector) {
+  if (path == kLibraryPath) return std::make_unique<LibrarySubscriber>(config, collector);
+  if (path == kBarePath) return std::make_unique<BareSubscriber>(config, collector);
+  throw BenchError("unknown path '" + path + "'");
+}
+
+struct SubscriberStream {
+  std::string path;
+  std::unique_ptr<Collector> collector;
+  std::unique_ptr<SubscriberPath> subscriber;  // after collector: destroyed first
+};
+
+// The child: a small state machine driven by the parent's commands on stdin ("start" a round of
+// one or more paths, "end" it after N samples of each, "quit"), replying with events on the
+// pipe ("matched", "result", "error"). EOF on stdin means the parent is gone.
 int RunSubscriber(const Config& config, const tentacle::app::App& app) {
   // The pipe carries our JSON lines only; anything else printing to stdout (Fast DDS's default
   // log consumer, when no Node has routed it to spdlog yet) goes to stderr with the logs.
@@ -562,19 +586,21 @@ int RunSubscriber(const Config& config, const tentacle::app::App& app) {
   auto reply = [reply_fd](const json& message) { WriteLine(reply_fd, message); };
 
   LineReader commands(STDIN_FILENO);
-  std::unique_ptr<Collector> collector;
-  std::unique_ptr<SubscriberPhase> phase;  // after collector: destroyed first
-  std::string phase_name;
+  std::vector<SubscriberStream> streams;
   bool announced = false;
+  auto all_matched = [&streams] {
+    return std::all_of(streams.begin(), streams.end(),
+                       [](const SubscriberStream& s) { return s.subscriber->matched(); });
+  };
   try {
     while (!app.StopRequested()) {
-      if (phase != nullptr && !announced && phase->matched()) {
-        reply({{"event", "matched"}, {"phase", phase_name}});
+      if (!streams.empty() && !announced && all_matched()) {
+        reply({{"event", "matched"}});
         announced = true;
       }
       std::string line;
-      const auto status = commands.Read(
-          std::chrono::milliseconds(phase != nullptr && !announced ? 5 : 100), &line);
+      const auto status =
+          commands.Read(std::chrono::milliseconds(!streams.empty() && !announced ? 5 : 100), &line);
       if (status == LineReader::Status::kEof) {
         spdlog::error("the publisher process went away");
         return kError;
@@ -587,33 +613,37 @@ int RunSubscriber(const Config& config, const tentacle::app::App& app) {
       }
       const std::string what = StringField(command, "cmd");
       if (what == "start") {
-        phase.reset();
-        collector = std::make_unique<Collector>(config.samples());
-        phase_name = StringField(command, "phase");
+        streams.clear();
         announced = false;
-        if (phase_name == kLibraryPhase) {
-          phase = std::make_unique<LibrarySubscriber>(config, collector.get());
-        } else if (phase_name == kBarePhase) {
-          phase = std::make_unique<BareSubscriber>(config, collector.get());
-        } else {
-          throw BenchError("unknown phase '" + phase_name + "'");
+        for (const auto& path : command.at("paths")) {
+          SubscriberStream stream;
+          stream.path = path.get<std::string>();
+          stream.collector = std::make_unique<Collector>(config.samples());
+          stream.subscriber = MakeSubscriber(stream.path, config, stream.collector.get());
+          streams.push_back(std::move(stream));
+          spdlog::debug("{}: reader created", streams.back().path);
         }
-        spdlog::debug("{}: reader created", phase_name);
       } else if (what == "end") {
-        if (phase == nullptr) throw BenchError("'end' without a running phase");
-        const std::uint64_t sent = command.value("sent", std::uint64_t{0});
+        if (streams.empty()) throw BenchError("'end' without a running round");
+        const json& sent = command.at("sent");
+        auto complete = [&] {
+          return std::all_of(streams.begin(), streams.end(), [&](const SubscriberStream& s) {
+            return s.collector->last() >= sent.at(s.path).get<std::uint64_t>();
+          });
+        };
         const auto drain_end = Clock::now() + kDrainTimeout;
-        while (collector->last() < sent && Clock::now() < drain_end &&
+        while (!complete() && Clock::now() < drain_end &&
                !app.WaitFor(std::chrono::milliseconds(2))) {
         }
-        json result = collector->Result(sent);
-        result.update(phase->Extra());
-        // Torn down before replying, so the next phase starts on a quiet host.
-        phase.reset();
-        collector.reset();
-        result["event"] = "result";
-        result["phase"] = phase_name;
-        reply(result);
+        json results = json::object();
+        for (const auto& stream : streams) {
+          results[stream.path] =
+              stream.collector->Result(sent.at(stream.path).get<std::uint64_t>());
+          results[stream.path].update(stream.subscriber->Extra());
+        }
+        // Torn down before replying, so the next round starts on a quiet host.
+        streams.clear();
+        reply({{"event", "result"}, {"results", results}});
       } else if (what == "quit") {
         return kOk;
       } else {
@@ -631,14 +661,14 @@ int RunSubscriber(const Config& config, const tentacle::app::App& app) {
 // ---------------------------------------------------------------------------------------------
 // Publisher side.
 
-class PublisherPhase {
+class PublisherPath {
  public:
-  virtual ~PublisherPhase() = default;
+  virtual ~PublisherPath() = default;
   virtual bool matched() const = 0;
   virtual bool Write(EmgFrame& frame) = 0;
 };
 
-class LibraryPublisher final : public PublisherPhase {
+class LibraryPublisher final : public PublisherPath {
  public:
   explicit LibraryPublisher(const Config& config)
       : node_(LibraryNode(config)),
@@ -653,9 +683,10 @@ class LibraryPublisher final : public PublisherPhase {
 };
 
 // What a user would write without the library: the header is filled by hand.
-class BarePublisher final : public PublisherPhase, private dds::DataWriterListener {
+class BarePublisher final : public PublisherPath, private dds::DataWriterListener {
  public:
-  explicit BarePublisher(const Config& config) : source_id_(config.name), bare_(config, kBareTopic) {
+  explicit BarePublisher(const Config& config)
+      : source_id_(config.name), bare_(config, kBareTopic) {
     publisher_ = bare_.participant()->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     if (publisher_ == nullptr) throw BenchError("bare: cannot create a publisher");
     // A listener is mandatory: 2.9.1 calls the writer's own listener on an offered-deadline miss
@@ -742,57 +773,109 @@ json AwaitEvent(ChildProcess& child, const std::string& want, Clock::time_point 
   }
 }
 
-json RunPhase(const std::string& phase, const Config& config, ChildProcess& child,
-              const tentacle::app::App& app) {
-  if (!child.Send({{"cmd", "start"}, {"phase", phase}})) {
-    throw BenchError("cannot reach the subscriber process");
+void SendOrThrow(ChildProcess& child, const json& command) {
+  if (child.Send(command)) return;
+  if (child.Exited()) {
+    throw BenchError("the subscriber process ended (" + DescribeStatus(child.status()) + ")");
   }
-  std::unique_ptr<PublisherPhase> publisher;
-  if (phase == kLibraryPhase) {
-    publisher = std::make_unique<LibraryPublisher>(config);
-  } else {
-    publisher = std::make_unique<BarePublisher>(config);
-  }
+  throw BenchError("cannot reach the subscriber process");
+}
+
+std::unique_ptr<PublisherPath> MakePublisher(const std::string& path, const Config& config) {
+  if (path == kLibraryPath) return std::make_unique<LibraryPublisher>(config);
+  return std::make_unique<BarePublisher>(config);
+}
+
+struct PublisherStream {
+  std::string path;
+  std::unique_ptr<PublisherPath> publisher;
+  std::uint32_t sent = 0;
+  std::uint64_t refused = 0;
+};
+
+// One round: the paths of `round` are set up together in both processes and measured for
+// --duration-s each. A single path is published in one go; several take turns in slices of
+// `slice` (alternating schedule), each slice opened by a short uncounted warm-up so that the
+// first samples after the path sat idle do not stand for a continuous stream.
+json RunRound(const std::vector<std::string>& round, std::chrono::nanoseconds slice,
+              const Config& config, ChildProcess& child, const tentacle::app::App& app) {
+  SendOrThrow(child, {{"cmd", "start"}, {"paths", round}});
+  std::vector<PublisherStream> streams;
+  for (const auto& path : round) streams.push_back({path, MakePublisher(path, config)});
   // Reliable volatile delivery starts once both sides know each other.
   const auto match_deadline = Clock::now() + kMatchTimeout;
   AwaitEvent(child, "matched", match_deadline, app);
-  while (!publisher->matched()) {
-    if (Clock::now() >= match_deadline) throw BenchError("the writer did not match the reader");
-    if (app.WaitFor(std::chrono::milliseconds(5))) throw BenchError("interrupted");
+  for (const auto& stream : streams) {
+    while (!stream.publisher->matched()) {
+      if (Clock::now() >= match_deadline) {
+        throw BenchError(stream.path + ": the writer did not match the reader");
+      }
+      if (app.WaitFor(std::chrono::milliseconds(5))) throw BenchError("interrupted");
+    }
   }
   const std::uint32_t samples = config.samples();
-  spdlog::info("{}: matched; {} ms warm-up, then {} samples at {} Hz", phase, kWarmUp.count(),
-               samples, config.rate_hz);
+  auto samples_in = [&config](std::chrono::nanoseconds span) {
+    return std::max<long long>(
+        1, std::llround(config.rate_hz * std::chrono::duration<double>(span).count()));
+  };
+  const long long slice_samples = streams.size() > 1 ? samples_in(slice) : samples;
+  spdlog::info("{}: matched; {} samples each at {} Hz{}", fmt::join(round, " + "), samples,
+               config.rate_hz,
+               streams.size() > 1 ? fmt::format(", alternating every {} samples", slice_samples)
+                                  : std::string());
 
   EmgFrame frame = MakeFrame(config);
   Pacer pacer(config.period());
-  const auto warm_up_samples = std::max<long long>(
-      1, std::llround(config.rate_hz * std::chrono::duration<double>(kWarmUp).count()));
-  frame.board_sequence(0);
-  for (long long i = 0; i < warm_up_samples; ++i) {
-    publisher->Write(frame);
+  std::uint64_t ticks = 0;
+  // Between samples: a stop request or a dead subscriber ends the round now, not at its end.
+  auto tick = [&] {
     pacer.Wait();
-  }
-  std::uint64_t refused = 0;
-  for (std::uint32_t sequence = 1; sequence <= samples; ++sequence) {
     if (app.StopRequested()) throw BenchError("interrupted");
-    frame.board_sequence(sequence);
-    // A refused write is not retried: the subscriber will count that sample as lost.
-    if (!publisher->Write(frame)) ++refused;
-    pacer.Wait();
+    if (++ticks % 100 == 0 && child.Exited()) {
+      throw BenchError("the subscriber process ended (" + DescribeStatus(child.status()) + ")");
+    }
+  };
+  auto warm_up = [&](PublisherStream& stream, long long count) {
+    frame.board_sequence(0);
+    for (long long i = 0; i < count; ++i) {
+      stream.publisher->Write(frame);
+      tick();
+    }
+  };
+  for (auto& stream : streams) warm_up(stream, samples_in(kWarmUp));
+  for (std::size_t turn = 0;; ++turn) {
+    const bool left = std::any_of(streams.begin(), streams.end(),
+                                  [samples](const PublisherStream& s) { return s.sent < samples; });
+    if (!left) break;
+    PublisherStream& stream = streams[turn % streams.size()];
+    if (stream.sent >= samples) continue;
+    if (streams.size() > 1) warm_up(stream, samples_in(kSliceWarmUp));
+    const auto end = static_cast<std::uint32_t>(
+        std::min<long long>(samples, static_cast<long long>(stream.sent) + slice_samples));
+    while (stream.sent < end) {
+      frame.board_sequence(++stream.sent);
+      // A refused write is not retried: the subscriber will count that sample as lost.
+      if (!stream.publisher->Write(frame)) ++stream.refused;
+      tick();
+    }
   }
-  if (refused > 0) spdlog::warn("{}: DDS refused {} writes", phase, refused);
-  if (pacer.stalls() > 0) spdlog::warn("{}: the publisher stalled {} times", phase, pacer.stalls());
+  if (pacer.stalls() > 0) spdlog::warn("the publisher stalled {} times", pacer.stalls());
 
-  if (!child.Send({{"cmd", "end"}, {"sent", samples}})) {
-    throw BenchError("cannot reach the subscriber process");
+  json sent = json::object();
+  for (const auto& stream : streams) sent[stream.path] = stream.sent;
+  SendOrThrow(child, {{"cmd", "end"}, {"sent", sent}});
+  json reply = AwaitEvent(child, "result", Clock::now() + kDrainTimeout + kReplyTimeout, app);
+  json results = json::object();
+  for (const auto& stream : streams) {
+    json result = reply.at("results").at(stream.path);
+    result["sent"] = stream.sent;
+    if (stream.refused > 0) {
+      spdlog::warn("{}: DDS refused {} writes", stream.path, stream.refused);
+      result["write_refused"] = stream.refused;
+    }
+    results[stream.path] = std::move(result);
   }
-  json result = AwaitEvent(child, "result", Clock::now() + kDrainTimeout + kReplyTimeout, app);
-  result.erase("event");
-  result.erase("phase");
-  result["sent"] = samples;
-  if (refused > 0) result["write_refused"] = refused;
-  return result;
+  return results;
 }
 
 std::string SelfPath() {
@@ -805,29 +888,28 @@ std::string SelfPath() {
 std::vector<std::string> SubscriberArgs(const Config& config) {
   const auto level = spdlog::level::to_string_view(spdlog::get_level());
   // A name of its own, so both processes are told apart on the domain (63 characters at most).
-  std::vector<std::string> args = {SelfPath(),
-                                   "--role", "subscriber",
-                                   "--name", config.name.substr(0, 59) + "-sub",
-                                   "--domain", std::to_string(config.domain),
-                                   "--transport",
-                                   std::string(transport::TransportName(config.transport)),
-                                   "--rate-hz", std::to_string(config.rate_hz),
-                                   "--duration-s", std::to_string(config.duration_s),
-                                   "--log-level", std::string(level.data(), level.size())};
-  if (!config.profiles_file.empty()) {
-    args.push_back("--qos-profiles");
-    args.push_back(config.profiles_file);
-  }
+  std::vector<std::string> args = {SelfPath(), "--role", "subscriber"};
+  auto add = [&args](const char* flag, std::string value) {
+    args.emplace_back(flag);
+    args.push_back(std::move(value));
+  };
+  add("--name", config.name.substr(0, 59) + "-sub");
+  add("--domain", std::to_string(config.domain));
+  add("--transport", std::string(transport::TransportName(config.transport)));
+  add("--rate-hz", std::to_string(config.rate_hz));
+  add("--duration-s", std::to_string(config.duration_s));
+  add("--log-level", std::string(level.data(), level.size()));
+  if (!config.profiles_file.empty()) add("--qos-profiles", config.profiles_file);
   return args;
 }
 
-bool HasLatency(const json& report, const std::string& phase) {
-  return report.contains(phase) && report[phase].contains("p50_us") &&
-         report[phase]["p50_us"].is_number();
+bool HasLatency(const json& report, const std::string& path) {
+  return report.contains(path) && report[path].contains("p50_us") &&
+         report[path]["p50_us"].is_number();
 }
 
-int RunPublisher(const Config& config, const std::vector<std::string>& phases, bool check,
-                 const tentacle::app::App& app, int json_fd) {
+int RunPublisher(const Config& config, const std::vector<std::string>& paths, bool alternating,
+                 bool check, const tentacle::app::App& app, int json_fd) {
   json report = json::object();
   std::string failure;
   std::unique_ptr<ChildProcess> child;
@@ -838,15 +920,16 @@ int RunPublisher(const Config& config, const std::vector<std::string>& phases, b
   }
 
   if (child != nullptr) {
-    const double phase_budget_s =
-        config.duration_s + std::chrono::duration<double>(kWarmUp + kMatchTimeout + kDrainTimeout +
-                                                          kReplyTimeout)
-                                .count();
+    // Slice warm-ups add 2 %; the rest is the worst case of every wait of a round.
+    const double path_budget_s =
+        1.05 * config.duration_s +
+        std::chrono::duration<double>(kWarmUp + kMatchTimeout + kDrainTimeout + kReplyTimeout)
+            .count();
     const auto hard_deadline =
-        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
-                           static_cast<double>(phases.size()) * phase_budget_s +
-                           std::chrono::duration<double>(kReapTimeout + kKillTimeout).count() +
-                           10.0));
+        Clock::now() +
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+            static_cast<double>(paths.size()) * path_budget_s +
+            std::chrono::duration<double>(kReapTimeout + kKillTimeout).count() + 10.0));
     const pid_t pid = child->pid();
     Watchdog watchdog(hard_deadline, [pid, json_fd] {
       spdlog::error("hard timeout: killing subscriber process {} and giving up", pid);
@@ -856,20 +939,30 @@ int RunPublisher(const Config& config, const std::vector<std::string>& phases, b
       std::_Exit(kError);
     });
 
-    for (const std::string& phase : phases) {
+    std::vector<std::vector<std::string>> rounds;
+    if (alternating) {
+      rounds.push_back(paths);
+    } else {
+      for (const auto& path : paths) rounds.push_back({path});
+    }
+    for (const auto& round : rounds) {
       try {
-        report[phase] = RunPhase(phase, config, *child, app);
-        spdlog::info("{}: {}", phase, report[phase].dump());
+        const json results = RunRound(round, kSlice, config, *child, app);
+        for (const auto& path : round) {
+          report[path] = results.at(path);
+          spdlog::info("{}: {}", path, report[path].dump());
+        }
       } catch (const std::exception& error) {
-        spdlog::error("{}: {}", phase, error.what());
-        report[phase] = {{"error", error.what()}};
-        failure = phase + ": " + error.what();
+        spdlog::error("{}: {}", fmt::join(round, " + "), error.what());
+        for (const auto& path : round) report[path] = {{"error", error.what()}};
+        failure = error.what();
         break;  // the child's state is unknown now
       }
     }
     if (failure.empty()) child->Send({{"cmd", "quit"}});
+    // After a failure the child only has to notice EOF on its stdin (within 100 ms).
     const int status = child->Finish(failure.empty() ? std::chrono::milliseconds(kReapTimeout)
-                                                     : std::chrono::milliseconds(0));
+                                                     : std::chrono::milliseconds(1000));
     watchdog.Cancel();
     if (failure.empty() && !(status >= 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
       failure = "subscriber process failed (" + DescribeStatus(status) + ")";
@@ -880,12 +973,13 @@ int RunPublisher(const Config& config, const std::vector<std::string>& phases, b
   report["rate_hz"] = config.rate_hz;
   report["duration_s"] = config.duration_s;
   report["transport"] = std::string(transport::TransportName(config.transport));
+  report["schedule"] = alternating ? "alternating" : "sequential";
   report["p50_ratio"] = nullptr;
-  if (HasLatency(report, kLibraryPhase) && HasLatency(report, kBarePhase) &&
-      report[kBarePhase]["p50_us"].get<double>() > 0) {
-    report["p50_ratio"] = Round(report[kLibraryPhase]["p50_us"].get<double>() /
-                                    report[kBarePhase]["p50_us"].get<double>(),
-                                1000.0);
+  if (HasLatency(report, kLibraryPath) && HasLatency(report, kBarePath) &&
+      report[kBarePath]["p50_us"].get<double>() > 0) {
+    report["p50_ratio"] = Round(
+        report[kLibraryPath]["p50_us"].get<double>() / report[kBarePath]["p50_us"].get<double>(),
+        1000.0);
   }
 
   int code = kOk;
@@ -893,13 +987,14 @@ int RunPublisher(const Config& config, const std::vector<std::string>& phases, b
     report["error"] = failure;
     code = kError;
   }
-  for (const std::string& phase : phases) {
-    if (code != kOk || !report.contains(phase)) break;
-    const json& figures = report[phase];
+  for (const std::string& path : paths) {
+    if (code != kOk || !report.contains(path)) break;
+    const json& figures = report[path];
     if (figures.value("lost", std::uint64_t{0}) > 0 ||
         figures.value("out_of_order", std::uint64_t{0}) > 0) {
-      spdlog::error("{}: {} of {} samples lost, {} out of order", phase,
-                    figures.value("lost", std::uint64_t{0}), figures.value("sent", std::uint64_t{0}),
+      spdlog::error("{}: {} of {} samples lost, {} out of order", path,
+                    figures.value("lost", std::uint64_t{0}),
+                    figures.value("sent", std::uint64_t{0}),
                     figures.value("out_of_order", std::uint64_t{0}));
       code = kLost;
     }
@@ -930,40 +1025,51 @@ int main(int argc, char** argv) {
   tentacle::app::App app(
       "tentacle-bench-transport",
       "Measures one-way latency and loss of a small sample (EmgFrame with the QoS of\n"
-      "tentacle/emg/raw) between this process and a subscriber process it starts, first through\n"
-      "the transport library, then through the bare Fast DDS API with identical QoS and\n"
-      "transports, and prints one JSON line on stdout (logs go to stderr). --qos-profiles only\n"
-      "affects the library path. Exit codes: 0 ok, 1 error or subscriber failure, 2 bad flags,\n"
-      "3 samples lost, 4 --check: library p50 above 1.10 x bare p50.");
+      "tentacle/emg/raw) between this process and a subscriber process it starts, through the\n"
+      "transport library and through the bare Fast DDS API with identical QoS and transports,\n"
+      "and prints one JSON line on stdout (logs go to stderr). The alternating schedule gives\n"
+      "both paths the same machine load; sequential runs each path continuously, one after the\n"
+      "other. --qos-profiles only affects the library path. Exit codes: 0 ok, 1 error or\n"
+      "subscriber failure, 2 bad flags, 3 samples lost, 4 --check: library p50 above 1.10 x\n"
+      "bare p50.");
   std::string role = "publisher";
   std::string mode = "both";
+  std::string schedule = "alternating";
   double duration_s = 10.0;
   double rate_hz = 1000.0;
   bool check = false;
-  app.flags().AddDouble("duration-s", "measured seconds per phase", &duration_s);
+  app.flags().AddDouble("duration-s", "measured seconds per path", &duration_s);
   app.flags().AddDouble("rate-hz", "publication rate, Hz", &rate_hz);
-  app.flags().AddString("mode", "both | library | bare (both: library, then bare)", &mode);
+  app.flags().AddString("mode", "both | library | bare: the paths to measure", &mode);
+  app.flags().AddString("schedule",
+                        "alternating (1 s turns, both paths set up throughout) | sequential "
+                        "(library, then bare)",
+                        &schedule);
   app.flags().AddBool("check", "also fail (exit 4) when library p50 > 1.10 x bare p50 (mode both)",
                       &check);
   app.flags().AddString("role", "publisher | subscriber (internal: the subscriber process)", &role);
   if (auto code = app.Parse(argc, argv)) return *code;
   // A vanished peer must show up as a failed write, not kill the process.
-  ::signal(SIGPIPE, SIG_IGN);
+  (void)::signal(SIGPIPE, SIG_IGN);
 
   if (role != "publisher" && role != "subscriber") {
     spdlog::error("--role '{}' is neither publisher nor subscriber", role);
     return kBadFlags;
   }
-  std::vector<std::string> phases;
+  std::vector<std::string> paths;
   if (mode == "both") {
-    phases = {kLibraryPhase, kBarePhase};
-  } else if (mode == kLibraryPhase || mode == kBarePhase) {
-    phases = {mode};
+    paths = {kLibraryPath, kBarePath};
+  } else if (mode == kLibraryPath || mode == kBarePath) {
+    paths = {mode};
   } else {
     spdlog::error("--mode '{}' is not both, library or bare", mode);
     return kBadFlags;
   }
-  if (check && phases.size() != 2) {
+  if (schedule != "sequential" && schedule != "alternating") {
+    spdlog::error("--schedule '{}' is not sequential or alternating", schedule);
+    return kBadFlags;
+  }
+  if (check && paths.size() != 2) {
     spdlog::error("--check compares both paths: it needs --mode both");
     return kBadFlags;
   }
@@ -971,10 +1077,9 @@ int main(int argc, char** argv) {
     spdlog::error("--rate-hz {} is outside (0, 20000]", rate_hz);
     return kBadFlags;
   }
-  if (!(duration_s > 0) || rate_hz * duration_s > kMaxSamplesPerPhase ||
-      rate_hz * duration_s < 1) {
+  if (!(duration_s > 0) || rate_hz * duration_s > kMaxSamplesPerPath || rate_hz * duration_s < 1) {
     spdlog::error("--duration-s {} at {} Hz must give 1 to {} samples", duration_s, rate_hz,
-                  kMaxSamplesPerPhase);
+                  kMaxSamplesPerPath);
     return kBadFlags;
   }
 
@@ -993,7 +1098,7 @@ int main(int argc, char** argv) {
   try {
     const char* env_transport = std::getenv("TENTACLE_TRANSPORT");
     config.transport = transport::ParseTransport(
-        !node_options.transport.empty() ? node_options.transport
+        !node_options.transport.empty()                        ? node_options.transport
         : (env_transport != nullptr && *env_transport != '\0') ? std::string(env_transport)
                                                                : std::string("local"));
   } catch (const std::exception& error) {
@@ -1006,12 +1111,17 @@ int main(int argc, char** argv) {
                  qos.deadline_ms);
   }
 
-  if (role == "subscriber") return RunSubscriber(config, app);
-
-  // stdout carries exactly one JSON line; anything else that prints there goes to stderr.
-  const int json_fd = ::dup(STDOUT_FILENO);
-  ::dup2(STDERR_FILENO, STDOUT_FILENO);
-  spdlog::info("tentacle-bench-transport: {} on domain {} ({}), {} s per phase at {} Hz", mode,
-               config.domain, transport::TransportName(config.transport), duration_s, rate_hz);
-  return RunPublisher(config, phases, check, app, json_fd);
+  try {
+    if (role == "subscriber") return RunSubscriber(config, app);
+    // stdout carries exactly one JSON line; anything else that prints there goes to stderr.
+    const int json_fd = ::dup(STDOUT_FILENO);
+    ::dup2(STDERR_FILENO, STDOUT_FILENO);
+    spdlog::info("tentacle-bench-transport: {} ({}) on domain {} ({}), {} s per path at {} Hz",
+                 mode, schedule, config.domain, transport::TransportName(config.transport),
+                 duration_s, rate_hz);
+    return RunPublisher(config, paths, schedule == "alternating", check, app, json_fd);
+  } catch (const std::exception& error) {
+    spdlog::error("{}", error.what());
+    return kError;
+  }
 }

@@ -31,23 +31,27 @@ void LatencyWindow::Add(std::int64_t now_ns, double latency_us) noexcept {
   if (size_ < times_ns_.size()) ++size_;
 }
 
-LatencySummary LatencyWindow::Summarize(std::int64_t now_ns) {
-  scratch_.clear();
-  double max_us = 0.0;
+void LatencyWindow::Collect(std::int64_t now_ns, std::vector<double>& out) const {
+  out.clear();
   const std::int64_t oldest = now_ns - window_ns_;
   for (std::size_t i = 0; i < size_; ++i) {
-    if (times_ns_[i] > oldest && times_ns_[i] <= now_ns) {
-      scratch_.push_back(latencies_us_[i]);
-      max_us = std::max(max_us, latencies_us_[i]);
-    }
+    if (times_ns_[i] > oldest && times_ns_[i] <= now_ns) out.push_back(latencies_us_[i]);
   }
+}
+
+LatencySummary Summarize(std::vector<double>& values) {
   LatencySummary summary;
-  summary.count = scratch_.size();
-  if (summary.count == 0) return summary;
-  summary.max_us = max_us;
-  summary.p99_us = Quantile(scratch_, 0.99);
-  summary.p50_us = Quantile(scratch_, 0.50);
+  summary.count = values.size();
+  if (values.empty()) return summary;
+  summary.max_us = *std::max_element(values.begin(), values.end());
+  summary.p99_us = Quantile(values, 0.99);
+  summary.p50_us = Quantile(values, 0.50);
   return summary;
+}
+
+LatencySummary LatencyWindow::Summarize(std::int64_t now_ns) {
+  Collect(now_ns, scratch_);
+  return telemetry::Summarize(scratch_);
 }
 
 }  // namespace tentacle::telemetry

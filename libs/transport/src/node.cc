@@ -370,8 +370,11 @@ class DdsWriterCore final : public WriterCore, public dds::DataWriterListener {
         ReturnCode_t::RETCODE_OK) {
       qos_ = FromWriterQos(topic_name, wqos, qos_);  // an XML profile named after the topic
     }
-    keyed_ = impl_->types.at(type_name)->m_isGetKeyDefined;
-    type_ = impl_->types.at(type_name);
+    {
+      std::lock_guard<std::mutex> lock(impl_->entities_mutex);
+      type_ = impl_->types.at(type_name);
+    }
+    keyed_ = type_->m_isGetKeyDefined;
     deadlines_.set_period_ns(static_cast<std::int64_t>(qos_.deadline_ms * 1e6));
     // Every writer gets its own listener with every status: 2.9.1 calls the writer's listener on
     // an offered deadline miss regardless of the mask.
@@ -533,7 +536,9 @@ class DdsReaderCore final : public ReaderCore, public dds::DataReaderListener {
   }
 
   EndpointSnapshot Snapshot(std::int64_t mono_ns, double /*interval_s*/) override {
-    std::lock_guard<std::mutex> lock(mutex_);
+    // Only the copy of the window happens under the data mutex; the percentiles are computed
+    // after, so a sample arriving during a report waits microseconds, not a sort.
+    std::unique_lock<std::mutex> lock(mutex_);
     EndpointSnapshot snap;
     snap.topic = qos_.topic;
     snap.role = EndpointRole::kReader;
@@ -541,14 +546,8 @@ class DdsReaderCore final : public ReaderCore, public dds::DataReaderListener {
     snap.rate_hz = rate_.Sample(mono_ns);
     snap.samples_total = rate_.total();
     const std::int64_t now_real = RealtimeNs();
-    auto hop = hop_.Summarize(now_real);
-    snap.latency_p50_us = hop.p50_us;
-    snap.latency_p99_us = hop.p99_us;
-    snap.latency_max_us = hop.max_us;
-    auto chain = chain_.Summarize(now_real);
-    snap.chain_latency_p50_us = chain.p50_us;
-    snap.chain_latency_p99_us = chain.p99_us;
-    snap.chain_latency_max_us = chain.max_us;
+    hop_.Collect(now_real, hop_scratch_);
+    chain_.Collect(now_real, chain_scratch_);
     snap.deadline_missed_total = deadlines_.Total(mono_ns);
     snap.deadline_missed_last_s =
         static_cast<std::uint32_t>(snap.deadline_missed_total - last_reported_missed_);
@@ -558,6 +557,15 @@ class DdsReaderCore final : public ReaderCore, public dds::DataReaderListener {
     snap.matched = matched_.load();
     snap.alive_writers = alive_.load();
     snap.liveliness_lost_total = liveliness_lost_;
+    lock.unlock();
+    const auto hop = telemetry::Summarize(hop_scratch_);
+    snap.latency_p50_us = hop.p50_us;
+    snap.latency_p99_us = hop.p99_us;
+    snap.latency_max_us = hop.max_us;
+    const auto chain = telemetry::Summarize(chain_scratch_);
+    snap.chain_latency_p50_us = chain.p50_us;
+    snap.chain_latency_p99_us = chain.p99_us;
+    snap.chain_latency_max_us = chain.max_us;
     return snap;
   }
 
@@ -637,6 +645,8 @@ class DdsReaderCore final : public ReaderCore, public dds::DataReaderListener {
   std::mutex mutex_;
   telemetry::LatencyWindow hop_;
   telemetry::LatencyWindow chain_;
+  std::vector<double> hop_scratch_;    // used by the (single) health thread only
+  std::vector<double> chain_scratch_;
   telemetry::SequenceTracker sequences_;
   InstanceDeadlines deadlines_;
   telemetry::RateMeter rate_;

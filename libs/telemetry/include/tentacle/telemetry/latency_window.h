@@ -18,6 +18,9 @@ struct LatencySummary {
   double max_us = 0.0;
 };
 
+/// p50, p99 and max of `values` (reordered). Empty input gives a zero summary.
+LatencySummary Summarize(std::vector<double>& values);
+
 /// Returns the q-quantile (q in [0, 1]) of `values` by the nearest-rank method; reorders them.
 /// Empty input gives 0.
 double Quantile(std::vector<double>& values, double q);
@@ -33,6 +36,10 @@ class LatencyWindow {
   /// Percentiles over the samples whose time is in (now_ns - window, now_ns].
   /// Uses an internal scratch buffer; not thread-safe against Add (callers lock).
   LatencySummary Summarize(std::int64_t now_ns);
+
+  /// Copies the latencies in the window into `out` (replacing its content), so that the
+  /// percentiles can be computed outside the caller's lock.
+  void Collect(std::int64_t now_ns, std::vector<double>& out) const;
 
   std::size_t capacity() const { return times_ns_.size(); }
 
