@@ -71,22 +71,32 @@ void ShapeModel::ComputeShape(double motor_rotation_deg, Eigen::Ref<ShapePoints>
   if (n == 1) return;
   const double du = length / static_cast<double>(n - 1);
   // Simpson needs an even count; coarse outputs get more substeps so the accuracy does not
-  // depend on how many points the caller asks for (at least 1600 subintervals in all).
+  // depend on how many points the caller asks for (at least 400 subintervals in all; the test
+  // bounds the error against the closed form).
   int m = substeps < 1 ? 2 : 2 * substeps;
-  const int wanted = static_cast<int>((1600 + (n - 2)) / (n - 1));
+  const int wanted = static_cast<int>((400 + (n - 2)) / (n - 1));
   if (m < wanted) m = wanted + (wanted % 2);
   const double h = du / m;
   double x = 0.0;
   double y = 0.0;
+  // The node shared by two intervals is evaluated once.
+  double sin_start = 0.0;
+  double cos_start = 1.0;
   for (Eigen::Index i = 1; i < n; ++i) {
     const double u0 = du * static_cast<double>(i - 1);
-    double sx = 0.0;
-    double sy = 0.0;
-    for (int j = 0; j <= m; ++j) {
+    double sx = sin_start;
+    double sy = cos_start;
+    for (int j = 1; j <= m; ++j) {
       const double theta = ThetaAt(std::min(u0 + h * j, length), s_tip);
-      const double weight = (j == 0 || j == m) ? 1.0 : (j % 2 == 1 ? 4.0 : 2.0);
-      sx += weight * std::sin(theta);
-      sy += weight * std::cos(theta);
+      const double sin_t = std::sin(theta);
+      const double cos_t = std::cos(theta);
+      const double weight = j == m ? 1.0 : (j % 2 == 1 ? 4.0 : 2.0);
+      sx += weight * sin_t;
+      sy += weight * cos_t;
+      if (j == m) {
+        sin_start = sin_t;
+        cos_start = cos_t;
+      }
     }
     x += sx * h / 3.0;
     y += sy * h / 3.0;

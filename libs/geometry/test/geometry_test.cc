@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "tentacle/geometry/design.h"
 #include "tentacle/geometry/shape.h"
@@ -96,6 +97,8 @@ TEST(Shape, NumericalIntegrationMatchesClosedForm) {
       worst = std::max(worst, (points.row(i).transpose() - exact).norm());
     }
     EXPECT_LT(worst, 0.1) << "rotation " << rotation;
+    std::printf("rotation %.0f deg: largest deviation from the closed form %.2e mm\n", rotation,
+                worst);
   }
 }
 

@@ -46,7 +46,7 @@ class ShapeModel {
   /// base first, by numerical integration of (sin theta, cos theta) (Simpson, `substeps` per
   /// interval). Allocates nothing: `points` is the caller's (at least 2 rows).
   void ComputeShape(double motor_rotation_deg, Eigen::Ref<ShapePoints> points,
-                    int substeps = 4) const;
+                    int substeps = 1) const;
 
   /// Tip position, total turn, and the enclosed loop at `motor_rotation_deg`.
   ShapeSummary Summarize(double motor_rotation_deg) const;
