@@ -2,3 +2,7 @@ tentacle_cc_test(NAME transport_multiprocess_test SRCS transport_multiprocess_te
   DEPS tentacle::test_support LABELS multiprocess TIMEOUT 180)
 add_dependencies(transport_multiprocess_test tentacle-demo-source tentacle-demo-relay
   tentacle-monitor)
+
+tentacle_cc_test(NAME geometry_tool_test SRCS geometry_tool_test.cc
+  DEPS tentacle::test_support nlohmann_json::nlohmann_json LABELS tool TIMEOUT 120)
+add_dependencies(geometry_tool_test tentacle-geometry)
