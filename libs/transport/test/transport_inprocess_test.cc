@@ -113,8 +113,10 @@ TEST(Transport, CountsDeadlineMissesOfAPauseOnBothSides) {
   std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the pause
   publish_for(50);
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  auto w = Find(pub_node.Snapshot(), topic::kEmgRaw, EndpointRole::kWriter);
-  auto r = Find(sub_node.Snapshot(), topic::kEmgRaw, EndpointRole::kReader);
+  const auto pub_snaps = pub_node.Snapshot();
+  const auto sub_snaps = sub_node.Snapshot();
+  auto w = Find(pub_snaps, topic::kEmgRaw, EndpointRole::kWriter);
+  auto r = Find(sub_snaps, topic::kEmgRaw, EndpointRole::kReader);
   ASSERT_NE(w, nullptr);
   ASSERT_NE(r, nullptr);
   // A 100 ms gap under a 2 ms deadline is about 50 missed periods; the open gap since the last
@@ -176,10 +178,12 @@ TEST(Transport, KeyedInstancesAreUnregisteredOnDestruction) {
   }
   // After a clean shutdown the silent instances must not keep counting deadline misses.
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  auto before = Find(sub_node.Snapshot(), topic::kMotorState, EndpointRole::kReader);
+  const auto snaps_before = sub_node.Snapshot();
+  auto before = Find(snaps_before, topic::kMotorState, EndpointRole::kReader);
   ASSERT_NE(before, nullptr);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  auto after = Find(sub_node.Snapshot(), topic::kMotorState, EndpointRole::kReader);
+  const auto snaps_after = sub_node.Snapshot();
+  auto after = Find(snaps_after, topic::kMotorState, EndpointRole::kReader);
   ASSERT_NE(after, nullptr);
   EXPECT_EQ(count.load(), 40);
   EXPECT_EQ(after->deadline_missed_total, before->deadline_missed_total);
