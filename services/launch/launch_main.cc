@@ -1,0 +1,114 @@
+// tentacle-launch MANIFEST [--host NAME] [--domain N]: starts the services of one host from a
+// manifest, restarts crashed ones per policy, prefixes their logs, and stops them all on Ctrl-C
+// (or when the manifest's session service ends, e.g. a scripted grasp).
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <mutex>
+
+#include <spdlog/spdlog.h>
+
+#include "tentacle/app/app.h"
+#include "tentacle/config/launch.pb.h"
+#include "tentacle/config/text_config.h"
+#include "tentacle/launch/supervisor.h"
+
+namespace fs = std::filesystem;
+
+int main(int argc, char** argv) {
+  tentacle::app::App app("tentacle-launch",
+                         "Starts, supervises and stops the services of one host of a rig.");
+  std::vector<std::string> positional;
+  std::string host;
+  std::string run_dir;
+  std::string summary_json;
+  bool list = false;
+  app.flags().AllowPositional("MANIFEST", "launch manifest (Protobuf text, deploy/<rig>/)",
+                              &positional);
+  app.flags().AddString("host", "start only the services of this host (default: all)", &host);
+  app.flags().AddString("run-dir", "folder for links, logs and results (default: a new one in /tmp)",
+                        &run_dir);
+  app.flags().AddString("summary-json", "where the session writes its JSON summary (${SUMMARY_JSON})",
+                        &summary_json);
+  app.flags().AddBool("list", "print the services that would start, then exit", &list);
+  if (auto code = app.Parse(argc, argv)) return *code;
+  if (positional.size() != 1) {
+    std::fprintf(stderr, "tentacle-launch: give exactly one MANIFEST (see --help)\n");
+    return 2;
+  }
+  try {
+    const std::string manifest_path = positional[0];
+    tentacle::config::LaunchManifest manifest;
+    tentacle::config::LoadTextFile(manifest_path, manifest);
+
+    if (run_dir.empty()) {
+      char pattern[] = "/tmp/tentacle-run-XXXXXX";
+      if (mkdtemp(pattern) == nullptr) throw std::runtime_error("cannot create a run folder");
+      run_dir = pattern;
+    }
+    fs::create_directories(run_dir);
+    const auto options = app.NodeOptions();
+    const char* env_domain = std::getenv("TENTACLE_DOMAIN");
+    const std::string domain = options.domain_id >= 0 ? std::to_string(options.domain_id)
+                               : env_domain != nullptr ? env_domain
+                                                       : "0";
+    char self[4096] = {0};
+    const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
+    const std::string bin_dir = n > 0 ? fs::path(std::string(self, static_cast<std::size_t>(n)))
+                                            .parent_path()
+                                            .string()
+                                      : ".";
+    tentacle::launch::Variables variables{
+        {"DOMAIN", domain},
+        {"RUN_DIR", fs::absolute(run_dir).string()},
+        {"MANIFEST_DIR", fs::absolute(manifest_path).parent_path().string()},
+        {"BIN_DIR", bin_dir},
+        {"SUMMARY_JSON", summary_json.empty() ? (fs::absolute(run_dir) / "summary.json").string()
+                                              : fs::absolute(summary_json).string()},
+    };
+    // Any environment variable can be used too (e.g. DEMO_SECONDS=20 tentacle-launch ...);
+    // the launcher's own names win.
+    for (char** env = environ; env != nullptr && *env != nullptr; ++env) {
+      const std::string entry = *env;
+      const auto eq = entry.find('=');
+      if (eq != std::string::npos) variables.emplace(entry.substr(0, eq), entry.substr(eq + 1));
+    }
+    auto services = tentacle::launch::ResolveServices(manifest, host, bin_dir, variables);
+    for (auto& service : services) {
+      service.env.push_back("TENTACLE_DOMAIN=" + domain);
+      if (!options.transport.empty()) service.env.push_back("TENTACLE_TRANSPORT=" + options.transport);
+      if (!options.profiles_file.empty()) {
+        service.env.push_back("FASTRTPS_DEFAULT_PROFILES_FILE=" + options.profiles_file);
+      }
+    }
+    if (list) {
+      for (const auto& s : services) {
+        std::printf("%s: %s", s.name.c_str(), s.path.c_str());
+        for (const auto& a : s.args) std::printf(" %s", a.c_str());
+        std::printf("\n");
+      }
+      return 0;
+    }
+    if (services.empty()) {
+      spdlog::error("no service of host '{}' in {}", host, manifest_path);
+      return 2;
+    }
+    spdlog::info("{}: {} service(s){} on domain {}, run folder {}", manifest.name(),
+                 services.size(), host.empty() ? "" : " of host " + host, domain, run_dir);
+    std::mutex out_mutex;
+    tentacle::launch::Supervisor supervisor(std::move(services), [&](const std::string& line) {
+      std::lock_guard<std::mutex> lock(out_mutex);
+      std::fwrite(line.data(), 1, line.size(), stdout);
+      std::fputc('\n', stdout);
+      std::fflush(stdout);
+    });
+    const auto outcome = supervisor.Run([&] { return app.StopRequested(); });
+    spdlog::info("{} (exit {})", outcome.reason, outcome.exit_code);
+    return outcome.exit_code;
+  } catch (const std::exception& error) {
+    spdlog::error("{}", error.what());
+    return 1;
+  }
+}
