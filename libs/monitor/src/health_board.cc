@@ -108,6 +108,14 @@ nlohmann::json HealthBoard::ToJson(int domain, std::int64_t now_ns) const {
       j["liveliness_lost_total"] = e.liveliness_lost_total;
       p["endpoints"].push_back(std::move(j));
     }
+    p["metrics"] = nlohmann::json::array();
+    for (const auto& m : r.metrics) {
+      p["metrics"].push_back({{"name", m.name},
+                              {"latency_us", {{"p50", m.p50_us}, {"p99", m.p99_us},
+                                              {"max", m.max_us}}},
+                              {"window_count", m.window_count},
+                              {"total", m.total}});
+    }
     out["processes"].push_back(std::move(p));
   }
   return out;
@@ -152,10 +160,18 @@ std::string HealthBoard::ToTable(int domain, std::int64_t now_ns) const {
           << "\n";
       first = false;
     }
+    for (const auto& m : r.metrics) {
+      out << Pad(first ? r.process : "", 16) << Pad(first ? state : "", 7)
+          << Pad("metric: " + m.name, 34) << Pad("M", 4)
+          << Pad(std::to_string(m.window_count / 2), 8, true) << Pad(Latency(m.p50_us), 9, true)
+          << Pad(Latency(m.p99_us), 8, true) << Pad(Latency(m.max_us), 8, true) << "\n";
+      first = false;
+    }
   }
   (void)now_ns;
   out << "latencies in us unless marked; MISS = deadline periods missed (total, last second); "
-         "LIVE = alive writers/matched (R), matched readers (W)\n";
+         "LIVE = alive writers/matched (R), matched readers (W); M = a latency the process measures "
+         "itself (RATE = samples/s over the window)\n";
   return out.str();
 }
 

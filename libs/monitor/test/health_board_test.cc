@@ -74,6 +74,23 @@ TEST(HealthBoard, JsonCarriesEndpointFigures) {
   EXPECT_DOUBLE_EQ(e["rate_hz"].get<double>(), 1000.0);
 }
 
+TEST(HealthBoard, MetricsInJsonAndTable) {
+  HealthBoard board;
+  ProcessReport r = Report("actuation", 0);
+  telemetry::MetricSnapshot m;
+  m.name = "emg_to_bus";
+  m.p50_us = 400;
+  m.p99_us = 800;
+  m.max_us = 1200;
+  m.window_count = 60;
+  r.metrics.push_back(m);
+  board.OnReport(r, 1, 0);
+  auto json = board.ToJson(1, 0);
+  EXPECT_EQ(json["processes"][0]["metrics"][0]["name"], "emg_to_bus");
+  EXPECT_DOUBLE_EQ(json["processes"][0]["metrics"][0]["latency_us"]["p99"].get<double>(), 800.0);
+  EXPECT_NE(board.ToTable(1, 0).find("metric: emg_to_bus"), std::string::npos);
+}
+
 TEST(HealthBoard, TableShowsEveryProcessAndTopic) {
   HealthBoard board;
   board.OnReport(Report("alpha", 3), 1, 0);

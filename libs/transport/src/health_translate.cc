@@ -33,6 +33,18 @@ void ToHealthMsg(const telemetry::ProcessHealth& health, msg::Health& out) {
     e.liveliness_lost_total(snap.liveliness_lost_total);
     out.endpoints().push_back(std::move(e));
   }
+  out.metrics().clear();
+  for (const auto& metric : health.metrics) {
+    if (out.metrics().size() >= 16) break;  // the IDL bound
+    msg::MetricHealth m;
+    m.name(metric.name);
+    m.p50_us(static_cast<float>(metric.p50_us));
+    m.p99_us(static_cast<float>(metric.p99_us));
+    m.max_us(static_cast<float>(metric.max_us));
+    m.window_count(metric.window_count);
+    m.total(metric.total);
+    out.metrics().push_back(std::move(m));
+  }
 }
 
 telemetry::ProcessHealth FromHealthMsg(const msg::Health& health) {
@@ -64,6 +76,16 @@ telemetry::ProcessHealth FromHealthMsg(const msg::Health& health) {
     snap.alive_writers = e.alive_writers();
     snap.liveliness_lost_total = e.liveliness_lost_total();
     out.endpoints.push_back(std::move(snap));
+  }
+  for (const auto& m : health.metrics()) {
+    telemetry::MetricSnapshot metric;
+    metric.name = m.name();
+    metric.p50_us = m.p50_us();
+    metric.p99_us = m.p99_us();
+    metric.max_us = m.max_us();
+    metric.window_count = m.window_count();
+    metric.total = m.total();
+    out.metrics.push_back(std::move(metric));
   }
   return out;
 }

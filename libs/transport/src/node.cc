@@ -216,6 +216,41 @@ std::string_view TransportName(TransportKind kind) {
 
 // ---------------------------------------------------------------------------------------------
 
+namespace {
+class WindowMetric final : public LatencyMetric {
+ public:
+  explicit WindowMetric(std::string name) : name_(std::move(name)) {}
+  void Record(double latency_us) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    window_.Add(RealtimeNs(), latency_us);
+    ++total_;
+  }
+  telemetry::MetricSnapshot Snapshot() {
+    telemetry::MetricSnapshot snap;
+    snap.name = name_;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      window_.Collect(RealtimeNs(), scratch_);
+      snap.total = total_;
+    }
+    const auto summary = telemetry::Summarize(scratch_);
+    snap.p50_us = summary.p50_us;
+    snap.p99_us = summary.p99_us;
+    snap.max_us = summary.max_us;
+    snap.window_count = static_cast<std::uint32_t>(summary.count);
+    return snap;
+  }
+  const std::string& name() const { return name_; }
+
+ private:
+  std::string name_;
+  std::mutex mutex_;
+  telemetry::LatencyWindow window_;
+  std::uint64_t total_ = 0;
+  std::vector<double> scratch_;
+};
+}  // namespace
+
 struct Node::Impl {
   dds::DomainParticipant* participant = nullptr;
   dds::Publisher* publisher = nullptr;
@@ -225,6 +260,7 @@ struct Node::Impl {
   std::map<std::string, dds::TypeSupport> types;
 
   std::mutex registry_mutex;
+  std::vector<std::unique_ptr<WindowMetric>> metrics;
   std::vector<detail::WriterCore*> writers;
   std::vector<detail::ReaderCore*> readers;
   std::int64_t last_report_mono_ns = 0;
@@ -690,6 +726,7 @@ void HealthReporter::Publish(std::int64_t mono_ns) {
   report.uptime_s = static_cast<double>(mono_ns - start_mono_ns) / 1e9;
   report.report_interval_s = static_cast<double>(period.count()) / 1000.0;
   report.endpoints = node->Snapshot();
+  report.metrics = node->MetricSnapshots();
   msg::Health health;
   ToHealthMsg(report, health);
   writer->Write(&health, 0);
@@ -798,6 +835,26 @@ std::vector<EndpointSnapshot> Node::Snapshot() {
   snaps.reserve(impl_->writers.size() + impl_->readers.size());
   for (auto* writer : impl_->writers) snaps.push_back(writer->Snapshot(now, interval_s));
   for (auto* reader : impl_->readers) snaps.push_back(reader->Snapshot(now, interval_s));
+  return snaps;
+}
+
+LatencyMetric& Node::Metric(const std::string& name) {
+  std::lock_guard<std::mutex> lock(impl_->registry_mutex);
+  for (auto& metric : impl_->metrics) {
+    if (metric->name() == name) return *metric;
+  }
+  impl_->metrics.push_back(std::make_unique<WindowMetric>(name));
+  return *impl_->metrics.back();
+}
+
+std::vector<telemetry::MetricSnapshot> Node::MetricSnapshots() {
+  std::vector<WindowMetric*> metrics;
+  {
+    std::lock_guard<std::mutex> lock(impl_->registry_mutex);
+    for (auto& metric : impl_->metrics) metrics.push_back(metric.get());
+  }
+  std::vector<telemetry::MetricSnapshot> snaps;
+  for (auto* metric : metrics) snaps.push_back(metric->Snapshot());
   return snaps;
 }
 

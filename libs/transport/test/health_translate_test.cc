@@ -36,9 +36,23 @@ TEST(HealthTranslate, RoundTripKeepsEveryField) {
   e.role = telemetry::EndpointRole::kWriter;
   in.endpoints.push_back(e);
 
+  telemetry::MetricSnapshot metric;
+  metric.name = "emg_to_bus";
+  metric.p50_us = 510;
+  metric.p99_us = 900;
+  metric.max_us = 1300;
+  metric.window_count = 1000;
+  metric.total = 5000;
+  in.metrics.push_back(metric);
+
   msg::Health wire;
   ToHealthMsg(in, wire);
   telemetry::ProcessHealth out = FromHealthMsg(wire);
+  ASSERT_EQ(out.metrics.size(), 1u);
+  EXPECT_EQ(out.metrics[0].name, "emg_to_bus");
+  EXPECT_DOUBLE_EQ(out.metrics[0].p99_us, 900);
+  EXPECT_EQ(out.metrics[0].window_count, 1000u);
+  EXPECT_EQ(out.metrics[0].total, 5000u);
   EXPECT_EQ(out.process, "sensing");
   EXPECT_EQ(out.host, "board");
   EXPECT_EQ(out.pid, 4242);

@@ -281,6 +281,20 @@ TEST(Transport, XmlProfileNamedAfterTopicOverridesTheTable) {
   EXPECT_DOUBLE_EQ(w->deadline_ms, 7.0);
 }
 
+TEST(Transport, ServiceMetricsAreReported) {
+  Node node(Options("inproc-metric"));
+  LatencyMetric& metric = node.Metric("emg_to_bus");
+  EXPECT_EQ(&metric, &node.Metric("emg_to_bus"));
+  for (int i = 1; i <= 100; ++i) metric.Record(10.0 * i);
+  auto metrics = node.MetricSnapshots();
+  ASSERT_EQ(metrics.size(), 1u);
+  EXPECT_EQ(metrics[0].name, "emg_to_bus");
+  EXPECT_EQ(metrics[0].window_count, 100u);
+  EXPECT_DOUBLE_EQ(metrics[0].p50_us, 500.0);
+  EXPECT_DOUBLE_EQ(metrics[0].p99_us, 990.0);
+  EXPECT_DOUBLE_EQ(metrics[0].max_us, 1000.0);
+}
+
 TEST(Transport, TopicTypeMismatchIsAnError) {
   Node node(Options("inproc-mismatch"));
   auto writer = node.CreateWriter<msg::Activation>("test/mismatch");

@@ -28,6 +28,14 @@ struct EndpointSnapshot {
   std::uint32_t liveliness_lost_total = 0;
 };
 
+/// A latency measured by the service itself, summarised over the window.
+struct MetricSnapshot {
+  std::string name;
+  double p50_us = 0.0, p99_us = 0.0, max_us = 0.0;
+  std::uint32_t window_count = 0;
+  std::uint64_t total = 0;
+};
+
 /// One health report of one process: what the tentacle/health topic carries.
 struct ProcessHealth {
   std::string process;
@@ -36,6 +44,7 @@ struct ProcessHealth {
   double uptime_s = 0.0;
   double report_interval_s = 1.0;
   std::vector<EndpointSnapshot> endpoints;
+  std::vector<MetricSnapshot> metrics;
 };
 
 /// What a reader knows about one received sample, passed to the callback with it.

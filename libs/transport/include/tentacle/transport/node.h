@@ -81,6 +81,14 @@ struct EndpointOptions {
   bool report_health = true;
 };
 
+/// A latency the service measures itself, reported with the endpoints in every health sample
+/// (same 2 s window). Record() is thread-safe and allocates nothing.
+class LatencyMetric {
+ public:
+  virtual ~LatencyMetric() = default;
+  virtual void Record(double latency_us) = 0;
+};
+
 template <class T>
 class Writer;
 template <class T>
@@ -106,6 +114,10 @@ class Node {
 
   /// Figures of every endpoint that reports health, as the next health sample will carry them.
   std::vector<EndpointSnapshot> Snapshot();
+
+  /// A named latency metric owned by the node (the same name returns the same metric).
+  LatencyMetric& Metric(const std::string& name);
+  std::vector<telemetry::MetricSnapshot> MetricSnapshots();
 
   // Implementation interface for Writer/Reader.
   struct Impl;
