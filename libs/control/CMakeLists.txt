@@ -1,1 +1,15 @@
-# (filled in by the control library work)
+# Control: intention threshold with hysteresis, one- and two-channel direction, proportional
+# velocity, travel limits, and the text-format settings of the velocity law.
+tentacle_cc_library(NAME control
+  SRCS src/intention.cc src/travel_limits.cc src/velocity_law.cc src/velocity_law_settings.cc
+  DEPS tentacle::config tentacle::proto)
+
+tentacle_cc_test(NAME control_test SRCS test/control_test.cc DEPS tentacle::control LABELS unit)
+
+# The per-sample paths of calibration, control and haptics, in one binary that counts every
+# global operator new.
+tentacle_cc_test(NAME hot_path_alloc_test SRCS test/hot_path_alloc_test.cc
+  DEPS tentacle::calibration tentacle::control tentacle::haptics LABELS unit)
+
+tentacle_cc_benchmark(NAME control_hot_path_benchmark SRCS bench/hot_path_benchmark.cc
+  DEPS tentacle::calibration tentacle::control tentacle::haptics)

@@ -1,0 +1,211 @@
+// Proves that the per-sample paths of the control stack allocate nothing after construction:
+// Calibrator::Add (including the samples that end a phase, reject, or finish), ActivationMap::Map,
+// VelocityLaw::Update and Zones::Update. This binary replaces the global operator new/delete
+// with counting versions; counting is switched on only around the code under test, so
+// GoogleTest's own allocations do not count.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <new>
+#include <vector>
+
+#include "tentacle/calibration/activation_map.h"
+#include "tentacle/calibration/calibrator.h"
+#include "tentacle/control/velocity_law.h"
+#include "tentacle/haptics/zones.h"
+
+namespace {
+
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+
+void* Allocate(std::size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) {
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
+  }
+  void* memory = std::malloc(size == 0 ? 1 : size);
+  if (memory == nullptr) throw std::bad_alloc();
+  return memory;
+}
+
+void* AllocateAligned(std::size_t size, std::align_val_t alignment) {
+  if (g_counting.load(std::memory_order_relaxed)) {
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
+  }
+  const auto align = static_cast<std::size_t>(alignment);
+  // aligned_alloc needs a size that is a multiple of the alignment.
+  void* memory = std::aligned_alloc(align, ((size == 0 ? 1 : size) + align - 1) / align * align);
+  if (memory == nullptr) throw std::bad_alloc();
+  return memory;
+}
+
+// Counts the allocations made while it is alive.
+class AllocationCounter {
+ public:
+  AllocationCounter() {
+    g_allocations.store(0);
+    g_counting.store(true);
+  }
+  ~AllocationCounter() { g_counting.store(false); }
+  AllocationCounter(const AllocationCounter&) = delete;
+  AllocationCounter& operator=(const AllocationCounter&) = delete;
+  long count() const { return g_allocations.load(); }
+};
+
+// Keeps an allocation observable so the compiler cannot elide it.
+void* volatile g_sink = nullptr;
+
+}  // namespace
+
+void* operator new(std::size_t size) { return Allocate(size); }
+void* operator new[](std::size_t size) { return Allocate(size); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  try {
+    return Allocate(size);
+  } catch (...) {
+    return nullptr;
+  }
+}
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
+  try {
+    return Allocate(size);
+  } catch (...) {
+    return nullptr;
+  }
+}
+void* operator new(std::size_t size, std::align_val_t alignment) {
+  return AllocateAligned(size, alignment);
+}
+void* operator new[](std::size_t size, std::align_val_t alignment) {
+  return AllocateAligned(size, alignment);
+}
+void operator delete(void* memory) noexcept { std::free(memory); }
+void operator delete[](void* memory) noexcept { std::free(memory); }
+void operator delete(void* memory, std::size_t) noexcept { std::free(memory); }
+void operator delete[](void* memory, std::size_t) noexcept { std::free(memory); }
+void operator delete(void* memory, const std::nothrow_t&) noexcept { std::free(memory); }
+void operator delete[](void* memory, const std::nothrow_t&) noexcept { std::free(memory); }
+void operator delete(void* memory, std::align_val_t) noexcept { std::free(memory); }
+void operator delete[](void* memory, std::align_val_t) noexcept { std::free(memory); }
+void operator delete(void* memory, std::size_t, std::align_val_t) noexcept { std::free(memory); }
+void operator delete[](void* memory, std::size_t, std::align_val_t) noexcept { std::free(memory); }
+
+namespace tentacle {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+TEST(HotPathAllocations, CounterSeesAnAllocation) {
+  AllocationCounter counter;
+  std::vector<int> values(100);
+  g_sink = values.data();
+  EXPECT_GE(counter.count(), 1);  // the counter works, so a 0 below means something
+}
+
+calibration::CalibrationSession Session(calibration::Method method) {
+  calibration::CalibrationSession session;
+  session.user = "ada";
+  session.method = method;
+  session.reference_activation = method == calibration::Method::kRvc ? 0.5 : 1.0;
+  session.rest_duration_s = 2.0;
+  session.contraction_duration_s = 3.0;
+  return session;
+}
+
+TEST(HotPathAllocations, CalibratorAddAllocatesNothing) {
+  calibration::Calibrator calibrator;
+  // Done: both phases complete, levels computed inside Add.
+  calibrator.Start(Session(calibration::Method::kMvc));
+  {
+    AllocationCounter counter;
+    for (int i = 0; i < 2000; ++i) calibrator.Add(5.0f + static_cast<float>(i % 7) * 0.1f);
+    for (int i = 0; i < 3000; ++i) calibrator.Add(100.0f + static_cast<float>(i % 13), i == 9);
+    EXPECT_EQ(counter.count(), 0);
+  }
+  EXPECT_EQ(calibrator.phase(), calibration::Phase::kDone) << calibrator.rejection_reason();
+  // Rejected for the margin: the reason is formatted inside Add.
+  calibrator.Start(Session(calibration::Method::kRvc));
+  {
+    AllocationCounter counter;
+    for (int i = 0; i < 2000; ++i) calibrator.Add(5.0f);
+    for (int i = 0; i < 3000; ++i) calibrator.Add(6.0f);
+    EXPECT_EQ(counter.count(), 0);
+  }
+  EXPECT_EQ(calibrator.phase(), calibration::Phase::kRejected);
+  EXPECT_FALSE(calibrator.rejection_reason().empty());
+  // Rejected for a NaN and for saturation.
+  calibrator.Start(Session(calibration::Method::kMvc));
+  {
+    AllocationCounter counter;
+    calibrator.Add(kNaN);
+    EXPECT_EQ(counter.count(), 0);
+  }
+  EXPECT_EQ(calibrator.phase(), calibration::Phase::kRejected);
+  calibrator.Start(Session(calibration::Method::kMvc));
+  {
+    AllocationCounter counter;
+    for (int i = 0; i < 2000; ++i) calibrator.Add(5.0f, true);
+    EXPECT_EQ(counter.count(), 0);
+  }
+  EXPECT_EQ(calibrator.phase(), calibration::Phase::kRejected);
+}
+
+TEST(HotPathAllocations, ActivationMapAllocatesNothing) {
+  config::CalibrationProfile profile;
+  profile.set_rest_level(5.0);
+  profile.set_reference_level(105.0);
+  const calibration::ActivationMap map = calibration::ActivationMap::FromProfile(profile);
+  float sum = 0.0f;
+  {
+    AllocationCounter counter;
+    for (int i = 0; i < 1000; ++i) sum += map.Map(static_cast<float>(i % 200));
+    sum += map.Map(kNaN);
+    EXPECT_EQ(counter.count(), 0);
+  }
+  EXPECT_GT(sum, 0.0f);
+}
+
+TEST(HotPathAllocations, VelocityLawUpdateAllocatesNothing) {
+  control::VelocityLaw one_channel;
+  control::VelocityLawConfig config;
+  config.mode = control::ChannelMode::kTwoChannel;
+  control::VelocityLaw two_channel(config);
+  float moved = 0.0f;
+  {
+    AllocationCounter counter;
+    control::VelocityInput input;
+    // Flicks, sustained contractions, both ends, co-contraction and NaN.
+    for (int i = 0; i < 20'000; ++i) {
+      input.time_s = i * 0.001;
+      const int phase = (i / 200) % 10;
+      input.activation = {phase < 5 ? 0.9f : 0.1f, phase == 4 || phase == 7 ? 0.9f : 0.0f};
+      if (i % 997 == 0) input.activation[0] = kNaN;
+      input.rotation_deg = (i % 6000) / 10.0;
+      moved += std::fabs(one_channel.Update(input).velocity_rad_s);
+      moved += std::fabs(two_channel.Update(input).velocity_rad_s);
+    }
+    EXPECT_EQ(counter.count(), 0);
+  }
+  EXPECT_GT(moved, 0.0f);
+}
+
+TEST(HotPathAllocations, ZonesUpdateAllocatesNothing) {
+  haptics::Zones zones;
+  int zone_sum = 0;
+  {
+    AllocationCounter counter;
+    for (int i = 0; i < 20'000; ++i) {
+      const double rotation_deg = 300.0 + 310.0 * std::sin(i * 0.001);
+      zone_sum += zones.Update(i * 0.001, rotation_deg).zone;
+    }
+    zone_sum += zones.Update(20.0, std::nan("")).zone;
+    EXPECT_EQ(counter.count(), 0);
+  }
+  EXPECT_GT(zone_sum, 0);
+}
+
+}  // namespace
+}  // namespace tentacle
