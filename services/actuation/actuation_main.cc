@@ -1,0 +1,376 @@
+// tentacle-actuation: drives the two cable servos over Protocol 2.0 in velocity mode (one cable
+// reels in while the other pays out) from tentacle-control's velocity command, and publishes the
+// motor state every bus cycle.
+//
+// Lifecycle: UNCONFIGURED (bus closed) -> INACTIVE (configured, torque off) -> ACTIVE (torque on)
+// -> FAULT (an unrecoverable bus or hardware error: torque off, retry after reconnect_period_s).
+// The motors are powered only while ACTIVE. Safety: zero velocity without a fresh command, when
+// control's liveliness is lost, at maximum coiling and at full extension (CommandGate); torque
+// off on shutdown and on FAULT; the servos' own bus watchdog stops them if this process dies.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "tentacle/actuation/command_gate.h"
+#include "tentacle/app/app.h"
+#include "tentacle/config/actuation_service.pb.h"
+#include "tentacle/config/text_config.h"
+#include "tentacle/dynamixel/control_table.h"
+#include "tentacle/dynamixel/xm430_driver.h"
+#include "tentacle/transport/clock.h"
+#include "tentacle/transport/writer.h"
+
+namespace {
+
+using tentacle::actuation::CommandGate;
+using tentacle::actuation::GateConfig;
+using tentacle::actuation::StopReason;
+namespace dxl = tentacle::dynamixel;
+namespace msg = tentacle::msg;
+namespace transport = tentacle::transport;
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+std::string CheckConfig(const tentacle::config::ActuationServiceConfig& c) {
+  if (c.device().empty()) return "device: empty";
+  if (dxl::xm430::CodeOfBaud(static_cast<int>(c.baud())) < 0) {
+    return "baud: " + std::to_string(c.baud()) + " is not a Dynamixel baud rate";
+  }
+  if (c.coil_id() > dxl::kMaxId || c.release_id() > dxl::kMaxId || c.coil_id() == c.release_id()) {
+    return "coil_id/release_id: two different IDs in 0..252 are needed";
+  }
+  if (!(c.bus_rate_hz() >= 10 && c.bus_rate_hz() <= 4000)) return "bus_rate_hz: outside 10..4000";
+  if (!(c.reply_timeout_ms() > 0 && c.reply_timeout_ms() < 100)) {
+    return "reply_timeout_ms: outside (0, 100)";
+  }
+  if (c.bus_watchdog_ms() > 127 * 20 || c.bus_watchdog_ms() % 20 != 0) {
+    return "bus_watchdog_ms: a multiple of 20 up to 2540";
+  }
+  if (!(c.velocity_limit_rad_s() > 0) ||
+      dxl::xm430::VelocityRaw(c.velocity_limit_rad_s()) > 1023) {
+    return "velocity_limit_rad_s: must be in (0, 24.5]";
+  }
+  if (c.max_consecutive_bus_errors() == 0) return "max_consecutive_bus_errors: must be >= 1";
+  if (c.return_delay_us() > 508 || c.return_delay_us() % 2 != 0) {
+    return "return_delay_us: an even number up to 508";
+  }
+  return {};
+}
+
+class ActuationService {
+ public:
+  ActuationService(tentacle::app::App& app, const tentacle::config::ActuationServiceConfig& config,
+                   transport::Node& node)
+      : app_(app), config_(config), node_(node), gate_(MakeGate(config, node)),
+        bus_metric_(node.Metric("emg_to_bus")), cycle_metric_(node.Metric("bus_cycle")) {
+    state_writer_ = node_.CreateWriter<msg::MotorState>(transport::topic::kMotorState);
+    command_reader_ = node_.CreateReader<msg::VelocityCommand>(
+        transport::topic::kVelocityCommand,
+        [this](const msg::VelocityCommand& command, const transport::ReceiveInfo&) {
+          std::lock_guard<std::mutex> lock(command_mutex_);
+          command_.velocity_rad_s = command.velocity_rad_s();
+          command_.enable = command.enable();
+          command_.received_s = MonoS();
+          command_.origin_time_ns = command.header().origin_time_ns();
+          ++command_count_;
+        });
+  }
+
+  void Run() {
+    const auto period = std::chrono::nanoseconds(
+        static_cast<std::int64_t>(1e9 / config_.bus_rate_hz()));
+    auto next = std::chrono::steady_clock::now();
+    std::uint64_t overruns = 0;
+    auto last_overrun_log = std::chrono::steady_clock::now() - std::chrono::seconds(10);
+    while (!app_.StopRequested()) {
+      if (state_ == msg::ACTUATOR_UNCONFIGURED || state_ == msg::ACTUATOR_FAULT) {
+        if (!TryConfigure()) {
+          PublishIdle();
+          app_.WaitFor(std::chrono::milliseconds(
+              static_cast<int>(config_.reconnect_period_s() * 1000)));
+          next = std::chrono::steady_clock::now();
+          continue;
+        }
+      }
+      if (state_ == msg::ACTUATOR_INACTIVE && config_.auto_activate()) Activate();
+      const auto cycle_start = std::chrono::steady_clock::now();
+      Cycle();
+      cycle_metric_.Record(
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - cycle_start)
+              .count());
+      next += period;
+      const auto now = std::chrono::steady_clock::now();
+      if (now > next) {
+        ++overruns;
+        if (now - last_overrun_log > std::chrono::seconds(1)) {
+          spdlog::warn("bus cycle overrun ({} so far): the cycle took longer than {} us", overruns,
+                       period.count() / 1000);
+          last_overrun_log = now;
+        }
+        next = now;
+      } else {
+        std::this_thread::sleep_until(next);
+      }
+    }
+    Shutdown();
+  }
+
+ private:
+  static GateConfig MakeGate(const tentacle::config::ActuationServiceConfig& c,
+                             transport::Node& node) {
+    GateConfig g;
+    const double topic_deadline_s = transport::QosFor(transport::topic::kVelocityCommand).deadline_ms /
+                                    1000.0;
+    (void)node;
+    g.command_timeout_s = c.command_timeout_ms() > 0 ? c.command_timeout_ms() / 1000.0
+                                                     : topic_deadline_s;
+    g.max_coil_deg = c.max_coil_deg();
+    g.extension_tolerance_deg = c.extension_tolerance_deg();
+    g.velocity_limit_rad_s = c.velocity_limit_rad_s();
+    g.coil_servo_sign = c.coil_servo_sign();
+    g.release_servo_sign = c.release_servo_sign();
+    return g;
+  }
+
+  static double MonoS() { return static_cast<double>(transport::MonotonicNs()) / 1e9; }
+
+  bool TryConfigure() {
+    try {
+      dxl::Xm430Options options;
+      options.ids = {static_cast<std::uint8_t>(config_.coil_id()),
+                     static_cast<std::uint8_t>(config_.release_id())};
+      options.bus_watchdog_units = static_cast<std::uint8_t>(config_.bus_watchdog_ms() / 20);
+      options.velocity_limit_raw = dxl::xm430::VelocityRaw(config_.velocity_limit_rad_s());
+      options.fast_sync_read = config_.fast_sync_read();
+      pair_.reset();
+      bus_.reset();
+      bus_.emplace(tentacle::serial::SerialPort(config_.device(), static_cast<int>(config_.baud())),
+                   std::chrono::microseconds(static_cast<int>(config_.reply_timeout_ms() * 1000)));
+      pair_.emplace(*bus_, options);
+      // A servo in shutdown (overload, overheating, ...) only recovers through a reboot.
+      for (std::uint8_t id : options.ids) {
+        std::uint8_t firmware = 0;
+        bus_->Ping(id, &firmware);
+        const std::uint8_t hardware = pair_->HardwareError(id);
+        if (hardware != 0) {
+          spdlog::warn("ID {} reports hardware error 0x{:02x}; rebooting it", id, hardware);
+          bus_->Reboot(id);
+          std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        }
+        bus_->Write1(id, dxl::xm430::kTorqueEnable.address, 0);
+        bus_->Write1(id, dxl::xm430::kReturnDelayTime.address,
+                     static_cast<std::uint8_t>(config_.return_delay_us() / 2));
+      }
+      const auto firmware = pair_->Configure();
+      spdlog::info("servos {} and {} configured on {} at {} baud (firmware {} / {}), velocity "
+                   "mode, bus watchdog {} ms",
+                   config_.coil_id(), config_.release_id(), config_.device(), config_.baud(),
+                   firmware[0], firmware[1], config_.bus_watchdog_ms());
+      state_ = msg::ACTUATOR_INACTIVE;
+      consecutive_errors_ = 0;
+      rest_known_ = false;
+      return true;
+    } catch (const std::exception& error) {
+      if (last_configure_error_ != error.what()) {
+        spdlog::error("cannot configure the servo bus: {}", error.what());
+        last_configure_error_ = error.what();
+      }
+      pair_.reset();
+      bus_.reset();
+      state_ = state_ == msg::ACTUATOR_FAULT ? msg::ACTUATOR_FAULT : msg::ACTUATOR_UNCONFIGURED;
+      return false;
+    }
+  }
+
+  void Activate() {
+    try {
+      pair_->EnableTorque(true);
+      state_ = msg::ACTUATOR_ACTIVE;
+      spdlog::info("ACTIVE: torque on");
+    } catch (const std::exception& error) {
+      Fault(std::string("cannot enable torque: ") + error.what());
+    }
+  }
+
+  void Fault(const std::string& why) {
+    spdlog::error("FAULT: {}; torque off, retrying in {} s", why, config_.reconnect_period_s());
+    if (pair_) pair_->SafeStop();
+    pair_.reset();
+    bus_.reset();
+    state_ = msg::ACTUATOR_FAULT;
+    last_configure_error_.clear();
+    PublishIdle();
+  }
+
+  void Cycle() {
+    tentacle::actuation::Command command;
+    std::uint64_t command_count = 0;
+    {
+      std::lock_guard<std::mutex> lock(command_mutex_);
+      command = command_;
+      command_count = command_count_;
+    }
+    tentacle::actuation::GateInput in;
+    in.now_s = MonoS();
+    in.command = command;
+    in.control_alive = command_reader_->alive_writers() > 0;
+    in.active = state_ == msg::ACTUATOR_ACTIVE;
+    in.rotation_deg = rest_known_ ? rotation_deg_ : 0.0;
+    const auto out = gate_.Update(in);
+    const std::int64_t write_time = transport::RealtimeNs();
+    std::array<dxl::ServoState, 2> states{};
+    bool healthy = true;
+    try {
+      healthy = pair_->Cycle(out.servo_goal_rad_s, states);
+      consecutive_errors_ = 0;
+    } catch (const dxl::BusError& error) {
+      ++consecutive_errors_;
+      if (consecutive_errors_ >= config_.max_consecutive_bus_errors() ||
+          error.kind() == dxl::BusError::Kind::kSerial) {
+        Fault(error.what());
+      } else {
+        spdlog::warn("bus error {} of {} allowed: {}", consecutive_errors_,
+                     config_.max_consecutive_bus_errors(), error.what());
+      }
+      return;
+    }
+    const std::int64_t bus_time = transport::RealtimeNs();
+    if (!rest_known_) {
+      // The tentacle is fully extended when actuation starts (docs/actuation.md): that is rest.
+      rest_rad_ = {states[0].position_rad, states[1].position_rad};
+      rest_known_ = true;
+    }
+    rotation_deg_ = (states[0].position_rad - rest_rad_[0]) * config_.coil_servo_sign() * kRadToDeg;
+    if (out.reason == StopReason::kNone && command_count != last_recorded_command_) {
+      // The first bus write carrying this command: EMG sample acquired -> goal on the bus.
+      bus_metric_.Record(static_cast<double>(write_time - command.origin_time_ns) / 1e3);
+      last_recorded_command_ = command_count;
+    }
+    if (!healthy) {
+      std::string detail;
+      for (const auto& s : states) {
+        if ((s.error & dxl::kAlertBit) != 0) {
+          detail += " ID " + std::to_string(s.id) + ": " + dxl::DescribeStatus(s.error);
+        }
+      }
+      Fault("hardware alert from the servos:" + detail);
+      return;
+    }
+    SlowRead(states);
+    const std::int64_t origin = out.reason == StopReason::kNone ? command.origin_time_ns : 0;
+    for (std::size_t i = 0; i < 2; ++i) {
+      msg::MotorState& m = samples_[i];
+      m.motor_id(states[i].id);
+      m.lifecycle(state_);
+      m.torque_enabled(state_ == msg::ACTUATOR_ACTIVE);
+      m.position_rad(states[i].position_rad - rest_rad_[i]);
+      m.velocity_rad_s(static_cast<float>(states[i].velocity_rad_s));
+      m.goal_velocity_rad_s(static_cast<float>(out.servo_goal_rad_s[i]));
+      m.current_ma(static_cast<float>(states[i].current_ma));
+      m.bus_time_ns(bus_time);
+      m.goal_write_time_ns(write_time);
+      const int sign = i == 0 ? config_.coil_servo_sign() : -config_.release_servo_sign();
+      m.rotation_deg(static_cast<float>((states[i].position_rad - rest_rad_[i]) * sign * kRadToDeg));
+      m.stop_reason(static_cast<std::uint8_t>(out.reason));
+      state_writer_->Write(m, origin);
+    }
+  }
+
+  void SlowRead(const std::array<dxl::ServoState, 2>& states) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now < next_slow_read_) return;
+    next_slow_read_ = now + std::chrono::milliseconds(
+                                static_cast<int>(config_.slow_read_period_s() * 1000 / 2));
+    // One servo per slow read, alternating: keeps the bus cycle short.
+    const std::size_t i = slow_index_++ % 2;
+    try {
+      std::uint8_t block[3];
+      bus_->Read(states[i].id, dxl::xm430::kPresentInputVoltage.address, 3, block);
+      samples_[i].input_voltage_v(static_cast<float>(dxl::xm430::VoltageV(dxl::GetU16(block))));
+      samples_[i].temperature_c(block[2]);
+      samples_[i].hardware_error(pair_->HardwareError(states[i].id));
+    } catch (const dxl::BusError& error) {
+      spdlog::warn("slow read of ID {}: {}", states[i].id, error.what());
+    }
+  }
+
+  void PublishIdle() {
+    for (std::size_t i = 0; i < 2; ++i) {
+      msg::MotorState& m = samples_[i];
+      m.motor_id(static_cast<std::uint8_t>(i == 0 ? config_.coil_id() : config_.release_id()));
+      m.lifecycle(state_);
+      m.torque_enabled(false);
+      m.goal_velocity_rad_s(0.0F);
+      m.stop_reason(static_cast<std::uint8_t>(StopReason::kNotActive));
+      state_writer_->Write(m);
+    }
+  }
+
+  void Shutdown() {
+    if (pair_) {
+      pair_->SafeStop();
+      spdlog::info("torque off; stopped");
+    }
+    state_ = pair_ ? msg::ACTUATOR_INACTIVE : msg::ACTUATOR_UNCONFIGURED;
+    PublishIdle();
+  }
+
+  tentacle::app::App& app_;
+  tentacle::config::ActuationServiceConfig config_;
+  transport::Node& node_;
+  CommandGate gate_;
+  transport::LatencyMetric& bus_metric_;
+  transport::LatencyMetric& cycle_metric_;
+  std::unique_ptr<transport::Writer<msg::MotorState>> state_writer_;
+  std::unique_ptr<transport::Reader<msg::VelocityCommand>> command_reader_;
+  std::mutex command_mutex_;
+  tentacle::actuation::Command command_;
+  std::uint64_t command_count_ = 0;
+  std::uint64_t last_recorded_command_ = 0;
+  std::optional<dxl::Bus> bus_;
+  std::optional<dxl::Xm430Pair> pair_;
+  msg::ActuatorLifecycle state_ = msg::ACTUATOR_UNCONFIGURED;
+  std::uint32_t consecutive_errors_ = 0;
+  std::string last_configure_error_;
+  bool rest_known_ = false;
+  std::array<double, 2> rest_rad_{0.0, 0.0};
+  double rotation_deg_ = 0.0;
+  std::array<msg::MotorState, 2> samples_;
+  std::chrono::steady_clock::time_point next_slow_read_{};
+  std::size_t slow_index_ = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  tentacle::app::App app("tentacle-actuation",
+                         "Drives the two cable servos in velocity mode from the velocity command.");
+  if (auto code = app.Parse(argc, argv)) return *code;
+  tentacle::config::ActuationServiceConfig config;
+  try {
+    if (!app.config_path().empty()) tentacle::config::LoadTextFile(app.config_path(), config);
+    const std::string problem = CheckConfig(config);
+    if (!problem.empty()) {
+      throw tentacle::config::ConfigError(
+          (app.config_path().empty() ? std::string("defaults") : app.config_path()) + ": " +
+          problem);
+    }
+  } catch (const std::exception& error) {
+    spdlog::error("{}", error.what());
+    return 2;
+  }
+  try {
+    transport::Node node(app.NodeOptions());
+    ActuationService service(app, config, node);
+    service.Run();
+  } catch (const std::exception& error) {
+    spdlog::error("{}", error.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,2 @@
+tentacle_cc_binary(NAME tentacle-detection SRCS detection_main.cc
+  DEPS tentacle::app tentacle::detection tentacle::config)

@@ -1,0 +1,126 @@
+// tentacle-detection: contact events from the motor current. Every motor-state sample of the
+// watched servos goes through the slope detector (mu + k sigma of the baseline slope, more than
+// N consecutive samples, docs/detection.md) with the servo's goal velocity as the motion signal;
+// a detection is published as CONTACT_DETECTED, and the end of that motion as CONTACT_RELEASED.
+#include <map>
+#include <mutex>
+
+#include <spdlog/spdlog.h>
+
+#include "tentacle/app/app.h"
+#include "tentacle/config/detection_service.pb.h"
+#include "tentacle/config/text_config.h"
+#include "tentacle/detection/contact_detector.h"
+#include "tentacle/transport/clock.h"
+#include "tentacle/transport/writer.h"
+
+namespace {
+
+namespace msg = tentacle::msg;
+namespace transport = tentacle::transport;
+namespace detection = tentacle::detection;
+
+detection::ContactDetectorConfig FromSettings(const tentacle::config::ContactDetectorSettings& s) {
+  detection::ContactDetectorConfig c;
+  if (s.has_sample_rate_hz()) c.sample_rate_hz = s.sample_rate_hz();
+  if (s.has_median_samples()) c.median_samples = s.median_samples();
+  if (s.has_cutoff_hz()) c.cutoff_hz = s.cutoff_hz();
+  if (s.has_settle_s()) c.settle_s = s.settle_s();
+  if (s.has_baseline_s()) c.baseline_s = s.baseline_s();
+  if (s.has_k()) c.k = s.k();
+  if (s.has_consecutive()) c.consecutive = s.consecutive();
+  if (s.has_robust()) c.robust = s.robust();
+  if (s.has_motion_threshold_rad_s()) c.motion_threshold_rad_s = s.motion_threshold_rad_s();
+  if (s.has_min_sigma_ma_s()) c.min_sigma_ma_s = s.min_sigma_ma_s();
+  const std::string problem = detection::ValidateConfig(c);
+  if (!problem.empty()) throw tentacle::config::ConfigError("detector." + problem);
+  return c;
+}
+
+class DetectionService {
+ public:
+  DetectionService(const tentacle::config::DetectionServiceConfig& config, transport::Node& node)
+      : detector_config_(FromSettings(config.detector())) {
+    if (config.motor_ids_size() == 0) {
+      watched_.emplace(1, detection::ContactDetector(detector_config_));
+    }
+    for (auto id : config.motor_ids()) {
+      watched_.emplace(static_cast<std::uint8_t>(id), detection::ContactDetector(detector_config_));
+    }
+    start_ns_ = transport::RealtimeNs();
+    writer_ = node.CreateWriter<msg::ContactEvent>(transport::topic::kContact);
+    reader_ = node.CreateReader<msg::MotorState>(
+        transport::topic::kMotorState,
+        [this](const msg::MotorState& m, const transport::ReceiveInfo&) { OnMotorState(m); });
+  }
+
+ private:
+  void OnMotorState(const msg::MotorState& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = watched_.find(m.motor_id());
+    if (it == watched_.end() || m.bus_time_ns() == 0) return;
+    detection::ContactDetector& detector = it->second;
+    const double t_s = static_cast<double>(m.bus_time_ns() - start_ns_) / 1e9;
+    const auto before = detector.phase();
+    // The goal velocity, not the present one: a stalled tentacle slows down just as the contact
+    // is being confirmed, which must not end the motion.
+    auto hit = detector.Update(t_s, m.current_ma(), m.goal_velocity_rad_s());
+    if (hit) {
+      event_.kind(msg::CONTACT_DETECTED);
+      event_.motor_id(m.motor_id());
+      event_.detection_time_ns(m.bus_time_ns());
+      event_.slope_ma_s(static_cast<float>(hit->slope_ma_s));
+      event_.threshold_ma_s(static_cast<float>(hit->threshold_ma_s));
+      event_.baseline_mean_ma_s(static_cast<float>(hit->mean_ma_s));
+      event_.baseline_std_ma_s(static_cast<float>(hit->std_ma_s));
+      event_.motor_rotation_deg(m.rotation_deg());
+      writer_->Write(event_, m.header().origin_time_ns());
+      spdlog::info("contact on servo {} at {:.0f} deg: slope {:.0f} mA/s over threshold {:.0f} "
+                   "(mu {:.0f}, sigma {:.0f})",
+                   m.motor_id(), m.rotation_deg(), hit->slope_ma_s, hit->threshold_ma_s,
+                   hit->mean_ma_s, hit->std_ma_s);
+    } else if (before == detection::Phase::kDetected &&
+               detector.phase() != detection::Phase::kDetected) {
+      event_.kind(msg::CONTACT_RELEASED);
+      event_.motor_id(m.motor_id());
+      event_.detection_time_ns(m.bus_time_ns());
+      event_.motor_rotation_deg(m.rotation_deg());
+      writer_->Write(event_);
+      spdlog::info("motion of servo {} ended: contact released", m.motor_id());
+    }
+  }
+
+  detection::ContactDetectorConfig detector_config_;
+  std::map<std::uint8_t, detection::ContactDetector> watched_;
+  std::int64_t start_ns_ = 0;
+  std::mutex mutex_;
+  msg::ContactEvent event_;
+  std::unique_ptr<transport::Writer<msg::ContactEvent>> writer_;
+  std::unique_ptr<transport::Reader<msg::MotorState>> reader_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  tentacle::app::App app("tentacle-detection", "Contact events from the motor-current slope.");
+  if (auto code = app.Parse(argc, argv)) return *code;
+  tentacle::config::DetectionServiceConfig config;
+  try {
+    if (!app.config_path().empty()) tentacle::config::LoadTextFile(app.config_path(), config);
+    FromSettings(config.detector());
+  } catch (const std::exception& error) {
+    spdlog::error("{}{}", app.config_path().empty() ? "" : app.config_path() + ": ", error.what());
+    return 2;
+  }
+  try {
+    transport::Node node(app.NodeOptions());
+    DetectionService service(config, node);
+    spdlog::info("detection running on domain {}", node.domain_id());
+    while (!app.WaitFor(std::chrono::milliseconds(200))) {
+    }
+  } catch (const std::exception& error) {
+    spdlog::error("{}", error.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,200 @@
+// tentaclectl: the operator's commands to a running rig.
+//   tentaclectl calibrate --user NAME [--method mvc|rvc] [--channel N] [--rest-s S]
+//                         [--contraction-s S] [--reference-activation A] [--yes]
+//   tentaclectl load --user NAME
+// `calibrate` guides the rest and contraction phases with prompts and a countdown, and ends with
+// the stored levels (exit 0) or the reason the calibration was rejected (exit 1). --yes skips the
+// "press Enter" prompt, for scripted sessions.
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "tentacle/app/app.h"
+#include "tentacle/transport/writer.h"
+
+namespace {
+
+namespace msg = tentacle::msg;
+namespace transport = tentacle::transport;
+
+struct StateBox {
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::optional<msg::CalibrationState> state;
+  std::uint64_t version = 0;
+};
+
+const char* PhaseName(msg::CalibrationPhase phase) {
+  switch (phase) {
+    case msg::PHASE_IDLE: return "idle";
+    case msg::PHASE_REST: return "rest";
+    case msg::PHASE_CONTRACTION: return "contraction";
+    case msg::PHASE_DONE: return "done";
+    case msg::PHASE_REJECTED: return "rejected";
+  }
+  return "?";
+}
+
+int Calibrate(tentacle::app::App& app, transport::Node& node, const std::string& user,
+              const std::string& method, int channel, double rest_s, double contraction_s,
+              double reference_activation, bool yes) {
+  StateBox box;
+  auto reader = node.CreateReader<msg::CalibrationState>(
+      transport::topic::kCalibrationState,
+      [&](const msg::CalibrationState& s, const transport::ReceiveInfo&) {
+        std::lock_guard<std::mutex> lock(box.mutex);
+        box.state = s;
+        ++box.version;
+        box.changed.notify_all();
+      });
+  auto writer = node.CreateWriter<msg::CalibrationRequest>(transport::topic::kCalibrationRequest);
+  if (!writer->WaitForMatched(1, std::chrono::seconds(10))) {
+    spdlog::error("tentacle-control does not answer on domain {} (is the rig running?)",
+                  node.domain_id());
+    return 1;
+  }
+  const bool rvc = method == "rvc";
+  std::printf("Calibration of %s, channel %d (%s)\n", user.c_str(), channel,
+              rvc ? "submaximal reference, RVC" : "maximal voluntary contraction, MVC");
+  std::printf("1. Rest: relax the arm completely for %.0f s.\n", rest_s);
+  std::printf("2. Then %s for %.0f s.\n",
+              rvc ? "hold the reference contraction (e.g. the forearm against gravity)"
+                  : "contract as hard as you can",
+              contraction_s);
+  if (!yes && isatty(STDIN_FILENO)) {
+    std::printf("Press Enter to start...");
+    std::fflush(stdout);
+    std::string line;
+    std::getline(std::cin, line);
+  }
+  msg::CalibrationRequest request;
+  request.command(msg::CALIBRATION_START);
+  request.method(rvc ? msg::CALIBRATION_RVC : msg::CALIBRATION_MVC);
+  request.user(user);
+  request.channel(static_cast<std::uint8_t>(channel));
+  request.rest_duration_s(static_cast<float>(rest_s));
+  request.contraction_duration_s(static_cast<float>(contraction_s));
+  request.reference_activation(static_cast<float>(reference_activation));
+  std::uint64_t seen = 0;
+  {
+    std::lock_guard<std::mutex> lock(box.mutex);
+    seen = box.version;
+  }
+  writer->Write(request);
+  const auto deadline =
+      std::chrono::steady_clock::now() +
+      std::chrono::milliseconds(static_cast<int>((rest_s + contraction_s + 10) * 1000));
+  msg::CalibrationPhase last_phase = msg::PHASE_IDLE;
+  int last_second = -1;
+  bool started = false;
+  while (!app.StopRequested()) {
+    std::unique_lock<std::mutex> lock(box.mutex);
+    box.changed.wait_for(lock, std::chrono::milliseconds(200), [&] { return box.version != seen; });
+    if (std::chrono::steady_clock::now() > deadline) {
+      std::printf("\nNo answer from tentacle-control within the calibration time.\n");
+      return 1;
+    }
+    if (box.version == seen || !box.state) continue;
+    seen = box.version;
+    const msg::CalibrationState s = *box.state;
+    lock.unlock();
+    if (s.user().to_string() != user && s.phase() != msg::PHASE_REJECTED) continue;
+    if (s.phase() == msg::PHASE_REST || s.phase() == msg::PHASE_CONTRACTION) started = true;
+    if (s.phase() != last_phase) {
+      if (s.phase() == msg::PHASE_REST) std::printf("REST - relax...\n");
+      if (s.phase() == msg::PHASE_CONTRACTION) {
+        std::printf("\nCONTRACT NOW%s\n", rvc ? " (hold the reference)" : " - as hard as you can!");
+      }
+      last_phase = s.phase();
+      last_second = -1;
+    }
+    if (s.phase() == msg::PHASE_REST || s.phase() == msg::PHASE_CONTRACTION) {
+      const int second = static_cast<int>(std::ceil(s.phase_remaining_s()));
+      if (second != last_second) {
+        std::printf(" %d", second);
+        std::fflush(stdout);
+        last_second = second;
+      }
+    } else if (s.phase() == msg::PHASE_DONE && started) {
+      std::printf("\nAccepted: rest level %.1f, %s level %.1f (ADC counts of the envelope). The "
+                  "profile is stored and in use.\n",
+                  s.rest_level(), rvc ? "reference" : "MVC", s.reference_level());
+      return 0;
+    } else if (s.phase() == msg::PHASE_REJECTED) {
+      std::printf("\nRejected: %s\n", s.reason().c_str());
+      return 1;
+    } else {
+      spdlog::debug("phase {}", PhaseName(s.phase()));
+    }
+  }
+  return 130;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  tentacle::app::App app("tentaclectl", "Operator commands: calibrate, load.");
+  std::vector<std::string> positional;
+  std::string user;
+  std::string method = "mvc";
+  int channel = 0;
+  double rest_s = 5.0;
+  double contraction_s = 5.0;
+  double reference_activation = 0.5;
+  bool yes = false;
+  app.flags().AllowPositional("COMMAND", "calibrate | load", &positional);
+  app.flags().AddString("user", "user name of the profile", &user);
+  app.flags().AddString("method", "mvc | rvc", &method);
+  app.flags().AddInt("channel", "EMG channel to calibrate", &channel);
+  app.flags().AddDouble("rest-s", "length of the rest phase, s", &rest_s);
+  app.flags().AddDouble("contraction-s", "length of the contraction phase, s", &contraction_s);
+  app.flags().AddDouble("reference-activation", "RVC: activation the reference maps to",
+                        &reference_activation);
+  app.flags().AddBool("yes", "do not wait for Enter before starting", &yes);
+  if (auto code = app.Parse(argc, argv)) return *code;
+  if (positional.size() != 1 || (positional[0] != "calibrate" && positional[0] != "load")) {
+    std::fprintf(stderr, "tentaclectl: give one command: calibrate or load (see --help)\n");
+    return 2;
+  }
+  if (user.empty()) {
+    std::fprintf(stderr, "tentaclectl: --user is required\n");
+    return 2;
+  }
+  if (method != "mvc" && method != "rvc") {
+    std::fprintf(stderr, "tentaclectl: --method: '%s' is not mvc or rvc\n", method.c_str());
+    return 2;
+  }
+  try {
+    auto options = app.NodeOptions();
+    options.publish_health = false;
+    transport::Node node(options);
+    if (positional[0] == "load") {
+      auto writer = node.CreateWriter<msg::CalibrationRequest>(transport::topic::kCalibrationRequest);
+      if (!writer->WaitForMatched(1, std::chrono::seconds(10))) {
+        spdlog::error("tentacle-control does not answer on domain {}", node.domain_id());
+        return 1;
+      }
+      msg::CalibrationRequest request;
+      request.command(msg::CALIBRATION_LOAD);
+      request.user(user);
+      writer->Write(request);
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let it be delivered
+      std::printf("asked tentacle-control to load the profiles of %s\n", user.c_str());
+      return 0;
+    }
+    return Calibrate(app, node, user, method, channel, rest_s, contraction_s,
+                     reference_activation, yes);
+  } catch (const std::exception& error) {
+    spdlog::error("{}", error.what());
+    return 1;
+  }
+}
