@@ -1,0 +1,283 @@
+// tentacle-session: runs a scripted session on a live rig and writes its summary. It follows the
+// scenario the simulators play (its calibration phases, then the grasp): it asks tentacle-control
+// for the calibration at the scenario's rest/MVC phases (the same request tentaclectl sends),
+// then records what the rig does and measures it:
+//   response latency   acquisition time of the EMG sample whose activation first crosses the
+//                      threshold -> the goal velocity written on the bus (MotorState);
+//   contact delay      the tentacle reaching the object's position (the scenario's
+//                      contact_motor_deg, seen in MotorState) -> the contact event;
+//   zones, tactors     from the tentacle and tactor states;
+//   deadline misses and samples lost, from every process's health once the loop is running.
+// Scenario time zero is --start-at-ns (CLOCK_REALTIME), shared with tentacle-sim-emg.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "tentacle/app/app.h"
+#include "tentacle/config/scenario.pb.h"
+#include "tentacle/config/text_config.h"
+#include "tentacle/transport/clock.h"
+#include "tentacle/transport/health_translate.h"
+#include "tentacle/transport/writer.h"
+
+namespace {
+
+namespace msg = tentacle::msg;
+namespace transport = tentacle::transport;
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+  return v[rank == 0 ? 0 : rank - 1];
+}
+
+struct Recorder {
+  std::mutex mutex;
+  // Response latency.
+  bool intention = false;
+  std::int64_t pending_onset_origin_ns = 0;  // crossing waiting for its first goal on the bus
+  std::vector<double> response_ms;
+  // Contact.
+  double contact_motor_deg = 0.0;
+  bool object_present = false;
+  std::int64_t contact_time_ns = 0;
+  std::int64_t detection_time_ns = 0;
+  int false_contacts = 0;
+  int detections = 0;
+  double max_rotation_deg = 0.0;
+  bool coiling = false;
+  // Zones and tactors.
+  std::set<int> zones;
+  int max_active_tactors = 0;
+  // Health at the steady-state start and the newest.
+  std::map<std::string, tentacle::telemetry::ProcessHealth> health_start, health_now;
+  bool steady = false;
+  // Calibration.
+  msg::CalibrationPhase calibration_phase = msg::PHASE_IDLE;
+  std::string calibration_reason;
+};
+
+std::uint64_t SumMisses(const std::map<std::string, tentacle::telemetry::ProcessHealth>& h) {
+  std::uint64_t total = 0;
+  for (const auto& [name, p] : h) {
+    for (const auto& e : p.endpoints) total += e.deadline_missed_total;
+  }
+  return total;
+}
+
+std::uint64_t SumLost(const std::map<std::string, tentacle::telemetry::ProcessHealth>& h) {
+  std::uint64_t total = 0;
+  for (const auto& [name, p] : h) {
+    for (const auto& e : p.endpoints) total += e.samples_lost_total;
+  }
+  return total;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  tentacle::app::App app("tentacle-session",
+                         "Runs a scripted session on the rig and writes its JSON summary.");
+  std::string scenario_path, summary_path, user = "sim", wait_for = "sensing,control,actuation";
+  double start_at_ns = 0;
+  double timeout_s = 120;
+  app.flags().AddString("scenario", "scenario file (deploy/scenarios/*.txtpb)", &scenario_path);
+  app.flags().AddString("summary-json", "write the summary here as JSON", &summary_path);
+  app.flags().AddString("user", "user name of the calibration profile", &user);
+  app.flags().AddDouble("start-at-ns", "scenario time zero, CLOCK_REALTIME ns (0: now + 3 s)",
+                        &start_at_ns);
+  app.flags().AddString("wait-for", "comma list of processes that must be alive first", &wait_for);
+  app.flags().AddDouble("timeout-s", "give up after this long", &timeout_s);
+  if (auto code = app.Parse(argc, argv)) return *code;
+  tentacle::config::Scenario scenario;
+  try {
+    if (scenario_path.empty()) throw std::invalid_argument("--scenario is required");
+    tentacle::config::LoadTextFile(scenario_path, scenario);
+  } catch (const std::exception& error) {
+    spdlog::error("{}", error.what());
+    return 2;
+  }
+  double duration_s = 0.0;
+  for (const auto& phase : scenario.phases()) duration_s += phase.duration_s();
+  const std::int64_t t0_ns = start_at_ns > 0 ? static_cast<std::int64_t>(start_at_ns)
+                                             : transport::RealtimeNs() + 3'000'000'000LL;
+
+  Recorder rec;
+  rec.object_present = scenario.object().present();
+  rec.contact_motor_deg = scenario.object().contact_motor_deg();
+  try {
+    transport::Node node(app.NodeOptions());
+    transport::EndpointOptions quiet;
+    auto activation_reader = node.CreateReader<msg::Activation>(
+        transport::topic::kActivation, [&](const msg::Activation& a, const transport::ReceiveInfo&) {
+          std::lock_guard<std::mutex> lock(rec.mutex);
+          if (a.intention() && !rec.intention && a.calibrated()) {
+            rec.pending_onset_origin_ns = a.header().origin_time_ns();
+          }
+          rec.intention = a.intention();
+        });
+    auto motor_reader = node.CreateReader<msg::MotorState>(
+        transport::topic::kMotorState, [&](const msg::MotorState& m, const transport::ReceiveInfo&) {
+          if (m.motor_id() != 1) return;
+          std::lock_guard<std::mutex> lock(rec.mutex);
+          if (rec.pending_onset_origin_ns != 0 && m.goal_velocity_rad_s() != 0.0F &&
+              m.goal_write_time_ns() >= rec.pending_onset_origin_ns) {
+            rec.response_ms.push_back(
+                static_cast<double>(m.goal_write_time_ns() - rec.pending_onset_origin_ns) / 1e6);
+            rec.pending_onset_origin_ns = 0;
+          }
+          rec.max_rotation_deg = std::max(rec.max_rotation_deg, static_cast<double>(m.rotation_deg()));
+          if (rec.object_present && rec.contact_time_ns == 0 &&
+              m.rotation_deg() >= rec.contact_motor_deg && m.goal_velocity_rad_s() > 0) {
+            rec.contact_time_ns = m.bus_time_ns();
+          }
+        });
+    auto contact_reader = node.CreateReader<msg::ContactEvent>(
+        transport::topic::kContact, [&](const msg::ContactEvent& c, const transport::ReceiveInfo&) {
+          if (c.kind() != msg::CONTACT_DETECTED) return;
+          std::lock_guard<std::mutex> lock(rec.mutex);
+          ++rec.detections;
+          if (rec.contact_time_ns != 0 && c.detection_time_ns() >= rec.contact_time_ns) {
+            if (rec.detection_time_ns == 0) rec.detection_time_ns = c.detection_time_ns();
+          } else {
+            ++rec.false_contacts;
+          }
+        });
+    auto tentacle_reader = node.CreateReader<msg::TentacleState>(
+        transport::topic::kTentacleState,
+        [&](const msg::TentacleState& s, const transport::ReceiveInfo&) {
+          std::lock_guard<std::mutex> lock(rec.mutex);
+          rec.zones.insert(s.zone());
+        });
+    auto tactor_reader = node.CreateReader<msg::TactorState>(
+        transport::topic::kTactorState, [&](const msg::TactorState& s, const transport::ReceiveInfo&) {
+          int active = 0;
+          for (int i = 0; i < s.tactor_count() && i < 8; ++i) active += s.intensity()[i] > 0.0F;
+          std::lock_guard<std::mutex> lock(rec.mutex);
+          rec.max_active_tactors = std::max(rec.max_active_tactors, active);
+        });
+    quiet.report_health = false;
+    auto health_reader = node.CreateReader<msg::Health>(
+        transport::topic::kHealth,
+        [&](const msg::Health& h, const transport::ReceiveInfo&) {
+          auto report = transport::FromHealthMsg(h);
+          std::lock_guard<std::mutex> lock(rec.mutex);
+          if (rec.steady && rec.health_start.count(report.process) == 0) {
+            rec.health_start[report.process] = report;
+          }
+          rec.health_now[report.process] = std::move(report);
+        },
+        quiet);
+    auto calibration_reader = node.CreateReader<msg::CalibrationState>(
+        transport::topic::kCalibrationState,
+        [&](const msg::CalibrationState& s, const transport::ReceiveInfo&) {
+          std::lock_guard<std::mutex> lock(rec.mutex);
+          rec.calibration_phase = s.phase();
+          rec.calibration_reason = s.reason().to_string();
+        });
+    auto request_writer =
+        node.CreateWriter<msg::CalibrationRequest>(transport::topic::kCalibrationRequest);
+
+    // The rig must be up before the scenario starts.
+    std::vector<std::string> required;
+    for (std::size_t pos = 0; pos < wait_for.size();) {
+      const auto comma = wait_for.find(',', pos);
+      required.push_back(wait_for.substr(pos, comma == std::string::npos ? std::string::npos
+                                                                          : comma - pos));
+      pos = comma == std::string::npos ? wait_for.size() : comma + 1;
+    }
+    const auto give_up = std::chrono::steady_clock::now() +
+                         std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
+    while (!app.StopRequested()) {
+      bool all = true;
+      {
+        std::lock_guard<std::mutex> lock(rec.mutex);
+        for (const auto& name : required) all = all && rec.health_now.count(name) > 0;
+      }
+      if (all && request_writer->matched() > 0) break;
+      if (std::chrono::steady_clock::now() > give_up) {
+        spdlog::error("the rig did not come up: waiting for {}", wait_for);
+        return 1;
+      }
+      app.WaitFor(std::chrono::milliseconds(100));
+    }
+    auto sleep_until_ns = [&](std::int64_t t_ns) {
+      while (!app.StopRequested() && transport::RealtimeNs() < t_ns) {
+        app.WaitFor(std::chrono::nanoseconds(
+            std::min<std::int64_t>(t_ns - transport::RealtimeNs(), 100'000'000)));
+      }
+    };
+    spdlog::info("scenario '{}' ({:.1f} s) starts in {:.1f} s", scenario.name(), duration_s,
+                 static_cast<double>(t0_ns - transport::RealtimeNs()) / 1e9);
+    const double rest_s = scenario.calibration_rest_s();
+    const double mvc_s = scenario.calibration_mvc_s();
+    if (rest_s > 0 && mvc_s > 0) {
+      // Inside the scenario's rest and MVC phases, with margins for the start of each.
+      sleep_until_ns(t0_ns + 200'000'000);
+      msg::CalibrationRequest request;
+      request.command(msg::CALIBRATION_START);
+      request.method(msg::CALIBRATION_MVC);
+      request.user(user);
+      request.channel(0);
+      request.rest_duration_s(static_cast<float>(rest_s - 0.4));
+      request.contraction_duration_s(static_cast<float>(mvc_s));
+      request.reference_activation(1.0F);
+      request_writer->Write(request);
+      spdlog::info("calibration requested for {}", user);
+    }
+    const std::int64_t end_ns = t0_ns + static_cast<std::int64_t>((duration_s + 1.0) * 1e9);
+    const std::int64_t steady_ns = t0_ns + static_cast<std::int64_t>((rest_s + mvc_s + 1.0) * 1e9);
+    sleep_until_ns(steady_ns);
+    {
+      std::lock_guard<std::mutex> lock(rec.mutex);
+      rec.steady = true;
+    }
+    sleep_until_ns(end_ns);
+    if (app.StopRequested()) return 130;
+
+    std::lock_guard<std::mutex> lock(rec.mutex);
+    nlohmann::json summary;
+    summary["scenario"] = scenario.name();
+    summary["calibration"] = rec.calibration_phase == msg::PHASE_DONE       ? "accepted"
+                             : rec.calibration_phase == msg::PHASE_REJECTED ? "rejected"
+                                                                            : "not finished";
+    if (!rec.calibration_reason.empty()) summary["calibration_reason"] = rec.calibration_reason;
+    summary["response_latency_ms"] = {{"p50", Percentile(rec.response_ms, 0.5)},
+                                      {"p99", Percentile(rec.response_ms, 0.99)},
+                                      {"max", Percentile(rec.response_ms, 1.0)},
+                                      {"trials", rec.response_ms.size()}};
+    summary["object_present"] = rec.object_present;
+    summary["contact_detected"] = rec.detection_time_ns != 0;
+    summary["contact_detection_delay_ms"] =
+        rec.detection_time_ns != 0
+            ? nlohmann::json(static_cast<double>(rec.detection_time_ns - rec.contact_time_ns) / 1e6)
+            : nlohmann::json(nullptr);
+    summary["false_contacts"] = rec.false_contacts;
+    summary["max_rotation_deg"] = rec.max_rotation_deg;
+    summary["zones_visited"] = std::vector<int>(rec.zones.begin(), rec.zones.end());
+    summary["max_active_tactors"] = rec.max_active_tactors;
+    summary["deadline_misses_steady_state"] = SumMisses(rec.health_now) - SumMisses(rec.health_start);
+    summary["samples_lost"] = SumLost(rec.health_now);
+    summary["processes"] = rec.health_now.size();
+    const std::string text = summary.dump(2);
+    std::printf("SUMMARY %s\n", summary.dump().c_str());
+    std::fflush(stdout);
+    if (!summary_path.empty()) {
+      std::ofstream out(summary_path);
+      out << text << "\n";
+    }
+    return rec.calibration_phase == msg::PHASE_DONE ? 0 : 1;
+  } catch (const std::exception& error) {
+    spdlog::error("{}", error.what());
+    return 1;
+  }
+}
