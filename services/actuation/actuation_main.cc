@@ -350,10 +350,14 @@ class ActuationService {
 int main(int argc, char** argv) {
   tentacle::app::App app("tentacle-actuation",
                          "Drives the two cable servos in velocity mode from the velocity command.");
+  std::string device;
+  app.flags().AddString("device", "serial port of the device (overrides the config's device)",
+                        &device);
   if (auto code = app.Parse(argc, argv)) return *code;
   tentacle::config::ActuationServiceConfig config;
   try {
     if (!app.config_path().empty()) tentacle::config::LoadTextFile(app.config_path(), config);
+    if (!device.empty()) config.set_device(device);
     const std::string problem = CheckConfig(config);
     if (!problem.empty()) {
       throw tentacle::config::ConfigError(
