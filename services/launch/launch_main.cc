@@ -60,7 +60,12 @@ int main(int argc, char** argv) {
                                             .parent_path()
                                             .string()
                                       : ".";
+    const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                            std::chrono::system_clock::now().time_since_epoch())
+                            .count();
+    const auto start_ns = now_ns + static_cast<std::int64_t>(manifest.start_delay_s() * 1e9);
     tentacle::launch::Variables variables{
+        {"START_NS", std::to_string(start_ns)},
         {"DOMAIN", domain},
         {"RUN_DIR", fs::absolute(run_dir).string()},
         {"MANIFEST_DIR", fs::absolute(manifest_path).parent_path().string()},
