@@ -29,11 +29,18 @@ namespace transport = tentacle::transport;
 namespace calibration = tentacle::calibration;
 namespace control = tentacle::control;
 
-std::string ExpandHome(std::string path) {
-  const char* home = std::getenv("HOME");
-  const std::string key = "${HOME}";
-  if (auto pos = path.find(key); pos != std::string::npos) {
-    path.replace(pos, key.size(), home != nullptr ? home : "/tmp");
+// ${NAME} -> the environment variable NAME (e.g. ${HOME}, or ${TENTACLE_RUN_DIR} set by the
+// launcher); an unset variable is an error naming it.
+std::string ExpandEnv(std::string path) {
+  for (std::size_t start; (start = path.find("${")) != std::string::npos;) {
+    const std::size_t end = path.find('}', start);
+    if (end == std::string::npos) throw tentacle::config::ConfigError("profile_dir: unterminated ${");
+    const std::string name = path.substr(start + 2, end - start - 2);
+    const char* value = std::getenv(name.c_str());
+    if (value == nullptr) {
+      throw tentacle::config::ConfigError("profile_dir: ${" + name + "} is not set");
+    }
+    path.replace(start, end - start + 1, value);
   }
   return path;
 }
@@ -60,7 +67,7 @@ class ControlService {
         law_config_(control::VelocityLawConfigFromSettings(config.velocity_law())),
         law_(law_config_),
         calibrator_(calibration::CalibratorConfigFromSettings(config.calibrator())),
-        store_(ExpandHome(config.profile_dir())) {
+        store_(ExpandEnv(config.profile_dir())) {
     if (config.channels_size() > 0) {
       for (auto c : config.channels()) channels_.push_back(c);
     } else {
