@@ -7,9 +7,10 @@ tentacle_cc_library(NAME control
 tentacle_cc_test(NAME control_test SRCS test/control_test.cc DEPS tentacle::control LABELS unit)
 
 # The per-sample paths of calibration, control and haptics, in one binary that counts every
-# global operator new.
+# global operator new (tentacle::alloc_counter).
 tentacle_cc_test(NAME hot_path_alloc_test SRCS test/hot_path_alloc_test.cc
-  DEPS tentacle::calibration tentacle::control tentacle::haptics LABELS unit)
+  DEPS tentacle::calibration tentacle::control tentacle::haptics tentacle::alloc_counter
+  LABELS unit)
 
 tentacle_cc_benchmark(NAME control_hot_path_benchmark SRCS bench/hot_path_benchmark.cc
   DEPS tentacle::calibration tentacle::control tentacle::haptics)

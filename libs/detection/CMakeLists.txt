@@ -1,13 +1,15 @@
 # Contact detection on motor current (docs/detection.md): pure C++, no middleware.
 tentacle_cc_library(NAME detection
-  SRCS src/low_pass.cc src/contact_detector.cc src/motor_log.cc)
+  SRCS src/low_pass.cc src/contact_detector.cc src/motor_log.cc
+  DEPS tentacle::dsp)
 
 tentacle_cc_test(NAME detection_test
   SRCS test/low_pass_test.cc test/contact_detector_test.cc test/motor_log_test.cc
   DEPS tentacle::detection LABELS unit)
-# Its own binary: it replaces the global operator new/delete to count allocations.
+# Its own binary: tentacle::alloc_counter replaces the global operator new/delete to count
+# allocations.
 tentacle_cc_test(NAME detection_no_alloc_test SRCS test/no_alloc_test.cc
-  DEPS tentacle::detection LABELS unit)
+  DEPS tentacle::detection tentacle::alloc_counter LABELS unit)
 foreach(target detection_test detection_no_alloc_test)
   if(TARGET ${target})
     target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)

@@ -9,7 +9,8 @@ tentacle_cc_test(NAME emg_test
        test/burst_finder_test.cc
   DEPS tentacle::emg LABELS unit)
 
-# Its own binary: it replaces the global operator new/delete.
-tentacle_cc_test(NAME emg_alloc_test SRCS test/emg_alloc_test.cc DEPS tentacle::emg LABELS unit)
+# Its own binary: tentacle::alloc_counter replaces the global operator new/delete.
+tentacle_cc_test(NAME emg_alloc_test SRCS test/emg_alloc_test.cc
+  DEPS tentacle::emg tentacle::alloc_counter LABELS unit)
 
 tentacle_cc_benchmark(NAME emg_chain_bench SRCS bench/emg_chain_bench.cc DEPS tentacle::emg)

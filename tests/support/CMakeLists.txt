@@ -4,3 +4,11 @@ target_include_directories(tentacle_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_compile_options(tentacle_test_support PRIVATE ${TENTACLE_WARNINGS})
 target_link_libraries(tentacle_test_support PUBLIC Threads::Threads nlohmann_json::nlohmann_json)
 target_compile_definitions(tentacle_test_support PRIVATE TENTACLE_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+
+# Counting replacements of the global operator new/delete, for the tests that prove a hot path
+# allocates nothing (alloc_counter.h). An object library, so a binary that links it always gets
+# the replacements; the libraries' tests link it by name (resolved when the build is generated).
+add_library(tentacle_alloc_counter OBJECT alloc_counter.cc)
+add_library(tentacle::alloc_counter ALIAS tentacle_alloc_counter)
+target_include_directories(tentacle_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(tentacle_alloc_counter PRIVATE ${TENTACLE_WARNINGS})

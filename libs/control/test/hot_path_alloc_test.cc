@@ -1,108 +1,35 @@
 // Proves that the per-sample paths of the control stack allocate nothing after construction:
 // Calibrator::Add (including the samples that end a phase, reject, or finish), ActivationMap::Map,
 // VelocityLaw::Update and Zones::Update. This binary replaces the global operator new/delete
-// with counting versions; counting is switched on only around the code under test, so
+// with counting versions; allocations are counted only around the code under test, so
 // GoogleTest's own allocations do not count.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
-#include <new>
 #include <vector>
 
+#include "alloc_counter.h"
 #include "tentacle/calibration/activation_map.h"
 #include "tentacle/calibration/calibrator.h"
 #include "tentacle/control/velocity_law.h"
 #include "tentacle/haptics/zones.h"
 
-namespace {
-
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-
-void* Allocate(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  }
-  void* memory = std::malloc(size == 0 ? 1 : size);
-  if (memory == nullptr) throw std::bad_alloc();
-  return memory;
-}
-
-void* AllocateAligned(std::size_t size, std::align_val_t alignment) {
-  if (g_counting.load(std::memory_order_relaxed)) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  }
-  const auto align = static_cast<std::size_t>(alignment);
-  // aligned_alloc needs a size that is a multiple of the alignment.
-  void* memory = std::aligned_alloc(align, ((size == 0 ? 1 : size) + align - 1) / align * align);
-  if (memory == nullptr) throw std::bad_alloc();
-  return memory;
-}
-
-// Counts the allocations made while it is alive.
-class AllocationCounter {
- public:
-  AllocationCounter() {
-    g_allocations.store(0);
-    g_counting.store(true);
-  }
-  ~AllocationCounter() { g_counting.store(false); }
-  AllocationCounter(const AllocationCounter&) = delete;
-  AllocationCounter& operator=(const AllocationCounter&) = delete;
-  long count() const { return g_allocations.load(); }
-};
-
-// Keeps an allocation observable so the compiler cannot elide it.
-void* volatile g_sink = nullptr;
-
-}  // namespace
-
-void* operator new(std::size_t size) { return Allocate(size); }
-void* operator new[](std::size_t size) { return Allocate(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return Allocate(size);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return Allocate(size);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new(std::size_t size, std::align_val_t alignment) {
-  return AllocateAligned(size, alignment);
-}
-void* operator new[](std::size_t size, std::align_val_t alignment) {
-  return AllocateAligned(size, alignment);
-}
-void operator delete(void* memory) noexcept { std::free(memory); }
-void operator delete[](void* memory) noexcept { std::free(memory); }
-void operator delete(void* memory, std::size_t) noexcept { std::free(memory); }
-void operator delete[](void* memory, std::size_t) noexcept { std::free(memory); }
-void operator delete(void* memory, const std::nothrow_t&) noexcept { std::free(memory); }
-void operator delete[](void* memory, const std::nothrow_t&) noexcept { std::free(memory); }
-void operator delete(void* memory, std::align_val_t) noexcept { std::free(memory); }
-void operator delete[](void* memory, std::align_val_t) noexcept { std::free(memory); }
-void operator delete(void* memory, std::size_t, std::align_val_t) noexcept { std::free(memory); }
-void operator delete[](void* memory, std::size_t, std::align_val_t) noexcept { std::free(memory); }
-
 namespace tentacle {
 namespace {
 
+using testing::AllocationCounter;
+
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+// Keeps an allocation observable so the compiler cannot elide it.
+void* volatile g_sink = nullptr;
 
 TEST(HotPathAllocations, CounterSeesAnAllocation) {
   AllocationCounter counter;
   std::vector<int> values(100);
   g_sink = values.data();
-  EXPECT_GE(counter.count(), 1);  // the counter works, so a 0 below means something
+  EXPECT_GE(counter.count(), 1u);  // the counter works, so a 0 below means something
 }
 
 calibration::CalibrationSession Session(calibration::Method method) {
@@ -123,7 +50,7 @@ TEST(HotPathAllocations, CalibratorAddAllocatesNothing) {
     AllocationCounter counter;
     for (int i = 0; i < 2000; ++i) calibrator.Add(5.0f + static_cast<float>(i % 7) * 0.1f);
     for (int i = 0; i < 3000; ++i) calibrator.Add(100.0f + static_cast<float>(i % 13), i == 9);
-    EXPECT_EQ(counter.count(), 0);
+    EXPECT_EQ(counter.count(), 0u);
   }
   EXPECT_EQ(calibrator.phase(), calibration::Phase::kDone) << calibrator.rejection_reason();
   // Rejected for the margin: the reason is formatted inside Add.
@@ -132,7 +59,7 @@ TEST(HotPathAllocations, CalibratorAddAllocatesNothing) {
     AllocationCounter counter;
     for (int i = 0; i < 2000; ++i) calibrator.Add(5.0f);
     for (int i = 0; i < 3000; ++i) calibrator.Add(6.0f);
-    EXPECT_EQ(counter.count(), 0);
+    EXPECT_EQ(counter.count(), 0u);
   }
   EXPECT_EQ(calibrator.phase(), calibration::Phase::kRejected);
   EXPECT_FALSE(calibrator.rejection_reason().empty());
@@ -141,14 +68,14 @@ TEST(HotPathAllocations, CalibratorAddAllocatesNothing) {
   {
     AllocationCounter counter;
     calibrator.Add(kNaN);
-    EXPECT_EQ(counter.count(), 0);
+    EXPECT_EQ(counter.count(), 0u);
   }
   EXPECT_EQ(calibrator.phase(), calibration::Phase::kRejected);
   calibrator.Start(Session(calibration::Method::kMvc));
   {
     AllocationCounter counter;
     for (int i = 0; i < 2000; ++i) calibrator.Add(5.0f, true);
-    EXPECT_EQ(counter.count(), 0);
+    EXPECT_EQ(counter.count(), 0u);
   }
   EXPECT_EQ(calibrator.phase(), calibration::Phase::kRejected);
 }
@@ -163,7 +90,7 @@ TEST(HotPathAllocations, ActivationMapAllocatesNothing) {
     AllocationCounter counter;
     for (int i = 0; i < 1000; ++i) sum += map.Map(static_cast<float>(i % 200));
     sum += map.Map(kNaN);
-    EXPECT_EQ(counter.count(), 0);
+    EXPECT_EQ(counter.count(), 0u);
   }
   EXPECT_GT(sum, 0.0f);
 }
@@ -187,7 +114,7 @@ TEST(HotPathAllocations, VelocityLawUpdateAllocatesNothing) {
       moved += std::fabs(one_channel.Update(input).velocity_rad_s);
       moved += std::fabs(two_channel.Update(input).velocity_rad_s);
     }
-    EXPECT_EQ(counter.count(), 0);
+    EXPECT_EQ(counter.count(), 0u);
   }
   EXPECT_GT(moved, 0.0f);
 }
@@ -202,7 +129,7 @@ TEST(HotPathAllocations, ZonesUpdateAllocatesNothing) {
       zone_sum += zones.Update(i * 0.001, rotation_deg).zone;
     }
     zone_sum += zones.Update(20.0, std::nan("")).zone;
-    EXPECT_EQ(counter.count(), 0);
+    EXPECT_EQ(counter.count(), 0u);
   }
   EXPECT_GT(zone_sum, 0);
 }

@@ -1,12 +1,13 @@
-// Unit tests of the Butterworth low-pass design: unity DC gain, -3 dB exactly at the cutoff
-// (the point of prewarping), the 2nd-order roll-off, priming, and the ramp lag that sets part of
-// the detection delay.
+// Unit tests of the detector's Butterworth low-pass: the design is libs/dsp's 2nd-order one, unity
+// DC gain, -3 dB exactly at the cutoff (the point of prewarping), the 2nd-order roll-off, priming,
+// and the ramp lag that sets part of the detection delay.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "tentacle/detection/low_pass.h"
+#include "tentacle/dsp/filter_design.h"
 
 namespace tentacle::detection {
 namespace {
@@ -25,10 +26,22 @@ double MeasuredGain(double f_hz, double cutoff_hz, double rate_hz) {
   return peak;
 }
 
+TEST(ButterworthLowPass, IsTheDspSecondOrderDesign) {
+  const dsp::SosCascade design = dsp::DesignButterworthLowPass(2, 15.0, 500.0);
+  ASSERT_EQ(design.size(), 1u);
+  const dsp::BiquadCoefficients& expected = design.section(0).coefficients();
+  const dsp::BiquadCoefficients& c = ButterworthLowPass(15.0, 500.0).coefficients();
+  EXPECT_EQ(c.b0, expected.b0);
+  EXPECT_EQ(c.b1, expected.b1);
+  EXPECT_EQ(c.b2, expected.b2);
+  EXPECT_EQ(c.a1, expected.a1);
+  EXPECT_EQ(c.a2, expected.a2);
+}
+
 TEST(ButterworthLowPass, UnityGainAtDc) {
-  const BiquadCoefficients c = DesignButterworthLowPass(15.0, 500.0);
-  EXPECT_NEAR((c.b0 + c.b1 + c.b2) / (1.0 + c.a1 + c.a2), 1.0, 1e-12);
   ButterworthLowPass filter(15.0, 500.0);
+  const dsp::BiquadCoefficients& c = filter.coefficients();
+  EXPECT_NEAR((c.b0 + c.b1 + c.b2) / (1.0 + c.a1 + c.a2), 1.0, 1e-12);
   double y = 0.0;
   for (int i = 0; i < 2000; ++i) y = filter.Step(42.0);
   EXPECT_NEAR(y, 42.0, 1e-9);
@@ -57,6 +70,22 @@ TEST(ButterworthLowPass, PrimeStartsInSteadyState) {
   ButterworthLowPass filter(15.0, 500.0);
   filter.Prime(60.0);
   for (int i = 0; i < 100; ++i) EXPECT_NEAR(filter.Step(60.0), 60.0, 1e-9) << i;
+  // Priming again replaces whatever state the filter had built up.
+  for (int i = 0; i < 100; ++i) filter.Step(i % 2 == 0 ? 500.0 : -300.0);
+  filter.Prime(-25.0);
+  for (int i = 0; i < 100; ++i) EXPECT_NEAR(filter.Step(-25.0), -25.0, 1e-9) << i;
+}
+
+TEST(ButterworthLowPass, PrimedFilterIsTheSteadyStateOfTheUnprimedOne) {
+  // From the primed state a step must look exactly as it does after a long constant input.
+  ButterworthLowPass settled(15.0, 500.0);
+  for (int i = 0; i < 5000; ++i) settled.Step(80.0);
+  ButterworthLowPass primed(15.0, 500.0);
+  primed.Prime(80.0);
+  for (int i = 0; i < 200; ++i) {
+    const double x = i < 50 ? 80.0 : 180.0;
+    EXPECT_NEAR(primed.Step(x), settled.Step(x), 1e-9) << i;
+  }
 }
 
 TEST(ButterworthLowPass, RampLagIsTheGroupDelayAtDc) {

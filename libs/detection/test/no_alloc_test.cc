@@ -4,64 +4,12 @@
 // detection, stop, reversal, lost readings) allocate nothing.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include <cmath>
 #include <vector>
 
+#include "alloc_counter.h"
 #include "synthetic_current.h"
 #include "tentacle/detection/contact_detector.h"
-
-namespace {
-
-std::atomic<long> g_allocations{0};
-
-void* CountedAlloc(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-
-void* CountedAlignedAlloc(std::size_t size, std::align_val_t align) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const auto alignment = static_cast<std::size_t>(align);
-  const std::size_t rounded = (size + alignment - 1) / alignment * alignment;
-  if (void* p = std::aligned_alloc(alignment, rounded == 0 ? alignment : rounded)) return p;
-  throw std::bad_alloc();
-}
-
-}  // namespace
-
-void* operator new(std::size_t size) { return CountedAlloc(size); }
-void* operator new[](std::size_t size) { return CountedAlloc(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return CountedAlloc(size);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return CountedAlloc(size);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new(std::size_t size, std::align_val_t align) {
-  return CountedAlignedAlloc(size, align);
-}
-void* operator new[](std::size_t size, std::align_val_t align) {
-  return CountedAlignedAlloc(size, align);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace tentacle::detection {
 namespace {
@@ -87,11 +35,11 @@ std::vector<synthetic::Sample> EveryPhase() {
 
 TEST(ContactDetectorHeap, CountingAllocatorSeesAllocations) {
   // The counter must be live, or the zero below proves nothing.
-  const long before = g_allocations.load();
+  const testing::AllocationCounter counter;
   void* p = ::operator new(64);  // a call, not a new-expression, so it cannot be elided
   ::operator delete(p);
   std::vector<double> v(100);
-  EXPECT_GE(g_allocations.load() - before, 2);
+  EXPECT_GE(counter.count(), 2u);
 }
 
 TEST(ContactDetectorHeap, UpdateNeverAllocates) {
@@ -103,7 +51,7 @@ TEST(ContactDetectorHeap, UpdateNeverAllocates) {
       config.median_samples = median;
       ContactDetector detector(config);  // allocates its buffers here, before counting
       int detections = 0;
-      const long before = g_allocations.load();
+      const testing::AllocationCounter counter;
       for (const auto& s : samples) {
         if (detector.Update(s.t_s, s.current_ma, s.velocity_rad_s)) ++detections;
       }
@@ -111,9 +59,9 @@ TEST(ContactDetectorHeap, UpdateNeverAllocates) {
       for (const auto& s : samples) {
         if (detector.Update(s.t_s, s.current_ma, s.velocity_rad_s)) ++detections;
       }
-      const long allocations = g_allocations.load() - before;
-      EXPECT_EQ(allocations, 0) << "robust=" << robust << " median=" << median << " over "
-                                << 2 * samples.size() << " samples";
+      const std::size_t allocations = counter.count();
+      EXPECT_EQ(allocations, 0u) << "robust=" << robust << " median=" << median << " over "
+                                 << 2 * samples.size() << " samples";
       EXPECT_EQ(detections, 4) << "robust=" << robust << " median=" << median
                                << ": every phase must have been exercised";
       EXPECT_GT(detector.invalid_samples(), 0);

@@ -4,68 +4,15 @@
 // kinds, 16 channels), leave the count unchanged after construction.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cfloat>
-#include <cstdlib>
+#include <cmath>
 #include <limits>
-#include <new>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "alloc_counter.h"
 #include "tentacle/emg/emg_chain.h"
-
-namespace {
-
-std::atomic<std::size_t> g_allocations{0};
-
-void* CountedAllocate(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-
-void* CountedAllocateAligned(std::size_t size, std::align_val_t alignment) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const auto align = static_cast<std::size_t>(alignment);
-  // aligned_alloc needs a size that is a multiple of the alignment.
-  const std::size_t rounded = (size + align - 1) / align * align;
-  if (void* p = std::aligned_alloc(align, rounded == 0 ? align : rounded)) return p;
-  throw std::bad_alloc();
-}
-
-}  // namespace
-
-void* operator new(std::size_t size) { return CountedAllocate(size); }
-void* operator new[](std::size_t size) { return CountedAllocate(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return CountedAllocate(size);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return CountedAllocate(size);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new(std::size_t size, std::align_val_t alignment) {
-  return CountedAllocateAligned(size, alignment);
-}
-void* operator new[](std::size_t size, std::align_val_t alignment) {
-  return CountedAllocateAligned(size, alignment);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace tentacle::emg {
 namespace {
@@ -86,11 +33,12 @@ std::vector<double> Input(std::size_t n) {
 
 TEST(CountingAllocator, SeesAnAllocation) {
   // The counter works, so the zero below means something.
-  const std::size_t before = g_allocations.load();
-  auto* text = new std::string(std::to_string(before) + " allocations so far, and counting");
-  const std::size_t after = g_allocations.load();
+  const testing::AllocationCounter counter;
+  auto* text = new std::string(std::to_string(testing::AllocationCount()) +
+                               " allocations so far, and counting");
+  const std::size_t allocations = counter.count();
   delete text;
-  EXPECT_GE(after - before, 1u);
+  EXPECT_GE(allocations, 1u);
 }
 
 TEST(EmgChainAllocation, ProcessNeverAllocates) {
@@ -100,11 +48,10 @@ TEST(EmgChainAllocation, ProcessNeverAllocates) {
     config.envelope = kind;
     config.notch_harmonics = 3;
     EmgChain chain(config);
-    const std::size_t before = g_allocations.load();
+    const testing::AllocationCounter counter;
     double sink = 0.0;
     for (double v : x) sink += chain.Process(v).envelope;
-    const std::size_t after = g_allocations.load();
-    EXPECT_EQ(after - before, 0u) << ToString(kind);
+    EXPECT_EQ(counter.count(), 0u) << ToString(kind);
     EXPECT_GT(chain.resets(), 0u);  // the reset branch did run
     EXPECT_TRUE(std::isfinite(sink));
   }
@@ -120,12 +67,12 @@ TEST(EmgChainAllocation, MultiChannelProcessNeverAllocates) {
   }
   std::vector<EmgSample> out(frames.size());
   MultiChannelEmgChain chain(kChannels);
-  const std::size_t before = g_allocations.load();
+  const testing::AllocationCounter counter;
   chain.ProcessBlock(frames.data(), x.size() / 2, out.data());
   for (std::size_t f = x.size() / 2; f < x.size(); ++f) {
     chain.Process(&frames[f * kChannels], &out[f * kChannels]);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0u);
+  EXPECT_EQ(counter.count(), 0u);
   EXPECT_TRUE(std::isfinite(out.back().envelope));
 }
 
