@@ -30,6 +30,7 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(TentacleHelpers)
+include(Fuzzing)
 
 find_package(Threads REQUIRED)
 find_package(fastcdr REQUIRED)

@@ -16,8 +16,10 @@ Bus::Bus(serial::SerialPort port, std::chrono::microseconds reply_timeout)
 
 void Bus::Send(const PacketBuffer& packet) {
   ++stats_.transactions;
-  // Anything still buffered belongs to an earlier, failed transaction.
+  // Anything still buffered, in the decoder or unread in the port, belongs to an earlier,
+  // failed transaction: a late reply must not be taken as this one's.
   decoder_.Flush();
+  port_.Flush();
   try {
     port_.Write(packet.data(), packet.size);
   } catch (const serial::SerialError& error) {

@@ -1,0 +1,227 @@
+// tentacle-haptics: the cumulative vibrotactile feedback. The coiling servo's rotation gives the
+// zone (three zones of 200 degrees, hysteresis at the borders, an onset pulse when a tactor
+// starts); the pattern goes to the tactor band over its serial protocol, with heartbeats; the
+// band's acknowledgements are published as the tactor state, and the kinematic model turns the
+// rotation into the tentacle's shape for live views.
+//
+// Lifecycle: UNCONNECTED (band port closed; retried every reconnect_period_s) -> CONNECTED.
+// Safety: without motor state for motor_timeout_s, every tactor goes off; the band itself turns
+// everything off when this process stops sending heartbeats.
+#include <cmath>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "tentacle/app/app.h"
+#include "tentacle/band/driver.h"
+#include "tentacle/config/haptics_service.pb.h"
+#include "tentacle/config/text_config.h"
+#include "tentacle/geometry/shape.h"
+#include "tentacle/haptics/zones.h"
+#include "tentacle/haptics/zones_settings.h"
+#include "tentacle/transport/clock.h"
+#include "tentacle/transport/writer.h"
+
+namespace {
+
+namespace msg = tentacle::msg;
+namespace transport = tentacle::transport;
+
+double MonoS() { return static_cast<double>(transport::MonotonicNs()) / 1e9; }
+
+class HapticsService {
+ public:
+  HapticsService(tentacle::app::App& app, const tentacle::config::HapticsServiceConfig& config,
+                 transport::Node& node)
+      : app_(app), config_(config),
+        zones_(tentacle::haptics::ZonesConfigFromSettings(config.zones())),
+        shape_model_(tentacle::geometry::ComputeDesign(tentacle::geometry::DesignParams{})),
+        points_(std::clamp<int>(static_cast<int>(config.shape_points()), 2, 64), 2) {
+    command_writer_ = node.CreateWriter<msg::TactorCommand>(transport::topic::kTactorCommand);
+    state_writer_ = node.CreateWriter<msg::TactorState>(transport::topic::kTactorState);
+    tentacle_writer_ = node.CreateWriter<msg::TentacleState>(transport::topic::kTentacleState);
+    motor_reader_ = node.CreateReader<msg::MotorState>(
+        transport::topic::kMotorState, [this](const msg::MotorState& m, const transport::ReceiveInfo&) {
+          if (m.motor_id() != config_.coil_motor_id()) return;
+          std::lock_guard<std::mutex> lock(mutex_);
+          rotation_deg_ = m.rotation_deg();
+          motor_time_s_ = MonoS();
+          stop_reason_ = m.stop_reason();
+        });
+  }
+
+  void Run() {
+    const auto period = std::chrono::nanoseconds(
+        static_cast<std::int64_t>(1e9 / config_.update_rate_hz()));
+    auto next = std::chrono::steady_clock::now();
+    double next_connect_s = 0.0;
+    int tick = 0;
+    while (!app_.StopRequested()) {
+      const double now_s = MonoS();
+      if (!band_ && now_s >= next_connect_s) Connect(now_s, next_connect_s);
+      double rotation = 0.0;
+      bool fresh = false;
+      std::uint8_t stop_reason = 0;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        rotation = rotation_deg_;
+        fresh = motor_time_s_ > 0 && now_s - motor_time_s_ <= config_.motor_timeout_s();
+        stop_reason = stop_reason_;
+      }
+      tentacle::haptics::ZoneOutput out = zones_.Update(now_s, fresh ? rotation : 0.0);
+      if (!fresh) {
+        zones_.Reset();
+        out = tentacle::haptics::ZoneOutput{};
+        out.tactor_count = zones_.config().tactor_count;
+      }
+      Command(out);
+      if (tick % 5 == 0 || out.zone_changed) PublishTentacle(rotation, out, stop_reason);
+      ++tick;
+      next += period;
+      std::this_thread::sleep_until(next);
+      if (std::chrono::steady_clock::now() > next + 10 * period) next = std::chrono::steady_clock::now();
+    }
+    if (band_) band_->Stop();  // all off
+    spdlog::info("tactors off; stopped");
+  }
+
+ private:
+  void Connect(double now_s, double& next_connect_s) {
+    try {
+      tentacle::band::DriverConfig driver;
+      driver.device = config_.device();
+      driver.baud = static_cast<int>(config_.baud());
+      driver.tactor_count = zones_.config().tactor_count;
+      band_.emplace(driver);
+      spdlog::info("CONNECTED to the tactor band on {} ({} tactors, heartbeat timeout {} ms)",
+                   config_.device(), band_->info().tactor_count,
+                   band_->info().heartbeat_timeout_ms);
+      last_error_.clear();
+    } catch (const std::exception& error) {
+      if (last_error_ != error.what()) spdlog::error("tactor band: {}", error.what());
+      last_error_ = error.what();
+      band_.reset();
+      next_connect_s = now_s + config_.reconnect_period_s();
+    }
+  }
+
+  void Command(const tentacle::haptics::ZoneOutput& out) {
+    std::array<std::uint8_t, tentacle::band::kMaxTactors> levels{};
+    bool changed = false;
+    for (std::size_t i = 0; i < out.tactor_count && i < levels.size(); ++i) {
+      levels[i] = static_cast<std::uint8_t>(std::lround(std::clamp(out.intensity[i], 0.0F, 1.0F) * 255));
+      changed = changed || levels[i] != last_levels_[i];
+    }
+    command_.tactor_count(static_cast<std::uint8_t>(out.tactor_count));
+    for (std::size_t i = 0; i < 8; ++i) command_.intensity()[i] = i < out.tactor_count ? out.intensity[i] : 0.0F;
+    command_.zone(static_cast<std::uint8_t>(out.zone));
+    command_.onset_pulse(out.onset_active);
+    command_writer_->Write(command_);
+    if (!band_) return;
+    try {
+      const tentacle::band::BandState* state = nullptr;
+      if (changed || last_sent_s_ < 0) {
+        state = &band_->Set(levels.data(), out.tactor_count);
+        last_levels_ = levels;
+        last_sent_s_ = MonoS();
+      } else if (band_->HeartbeatIfDue()) {
+        state = &band_->state();
+      }
+      if (state != nullptr || MonoS() - last_state_s_ > 0.1) PublishState(band_->state(), true);
+    } catch (const std::exception& error) {
+      spdlog::error("tactor band: {}; reconnecting", error.what());
+      band_.reset();
+      last_sent_s_ = -1;
+      PublishState(tentacle::band::BandState{}, false);
+    }
+  }
+
+  void PublishState(const tentacle::band::BandState& s, bool connected) {
+    tactor_state_.tactor_count(static_cast<std::uint8_t>(s.tactor_count));
+    for (std::size_t i = 0; i < 8; ++i) {
+      tactor_state_.intensity()[i] = i < s.tactor_count ? static_cast<float>(s.intensity[i]) / 255.0F : 0.0F;
+    }
+    tactor_state_.band_connected(connected);
+    tactor_state_.last_ack_time_ns(s.ack_realtime_ns);
+    state_writer_->Write(tactor_state_);
+    last_state_s_ = MonoS();
+  }
+
+  void PublishTentacle(double rotation_deg, const tentacle::haptics::ZoneOutput& out,
+                       std::uint8_t stop_reason) {
+    const double rotation = std::max(0.0, rotation_deg);
+    shape_model_.ComputeShape(rotation, points_);
+    const auto& design = shape_model_.design();
+    tentacle_.motor_rotation_deg(static_cast<float>(rotation_deg));
+    tentacle_.zone(static_cast<std::uint8_t>(out.zone));
+    tentacle_.zone_count(static_cast<std::uint8_t>(out.tactor_count));
+    tentacle_.at_max_coiling(stop_reason == 4 || rotation_deg >= design.max_motor_rotation_deg);
+    tentacle_.at_full_extension(stop_reason == 5 || rotation_deg <= 1.0);
+    tentacle_.cable_pull_mm(static_cast<float>(shape_model_.CableDifferenceMm(rotation) / 2.0));
+    const Eigen::Index n = points_.rows();
+    tentacle_.tip_x_mm(static_cast<float>(points_(n - 1, 0)));
+    tentacle_.tip_y_mm(static_cast<float>(points_(n - 1, 1)));
+    tentacle_.point_count(static_cast<std::uint8_t>(n));
+    for (Eigen::Index i = 0; i < n; ++i) {
+      tentacle_.x_mm()[static_cast<std::size_t>(i)] = static_cast<float>(points_(i, 0));
+      tentacle_.y_mm()[static_cast<std::size_t>(i)] = static_cast<float>(points_(i, 1));
+    }
+    tentacle_writer_->Write(tentacle_);
+  }
+
+  tentacle::app::App& app_;
+  tentacle::config::HapticsServiceConfig config_;
+  tentacle::haptics::Zones zones_;
+  tentacle::geometry::ShapeModel shape_model_;
+  tentacle::geometry::ShapePoints points_;
+  std::optional<tentacle::band::Driver> band_;
+  std::string last_error_;
+  std::array<std::uint8_t, tentacle::band::kMaxTactors> last_levels_{};
+  double last_sent_s_ = -1.0;
+  double last_state_s_ = 0.0;
+  std::mutex mutex_;
+  double rotation_deg_ = 0.0;
+  double motor_time_s_ = 0.0;
+  std::uint8_t stop_reason_ = 0;
+  msg::TactorCommand command_;
+  msg::TactorState tactor_state_;
+  msg::TentacleState tentacle_;
+  std::unique_ptr<transport::Writer<msg::TactorCommand>> command_writer_;
+  std::unique_ptr<transport::Writer<msg::TactorState>> state_writer_;
+  std::unique_ptr<transport::Writer<msg::TentacleState>> tentacle_writer_;
+  std::unique_ptr<transport::Reader<msg::MotorState>> motor_reader_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  tentacle::app::App app("tentacle-haptics",
+                         "Cumulative vibrotactile feedback from the tentacle's coiling zone.");
+  std::string device;
+  app.flags().AddString("device", "serial port of the device (overrides the config's device)",
+                        &device);
+  if (auto code = app.Parse(argc, argv)) return *code;
+  tentacle::config::HapticsServiceConfig config;
+  try {
+    if (!app.config_path().empty()) tentacle::config::LoadTextFile(app.config_path(), config);
+    if (!device.empty()) config.set_device(device);
+    tentacle::haptics::ZonesConfigFromSettings(config.zones());
+    if (!(config.update_rate_hz() > 0 && config.update_rate_hz() <= 1000)) {
+      throw tentacle::config::ConfigError("update_rate_hz: outside (0, 1000]");
+    }
+  } catch (const std::exception& error) {
+    spdlog::error("{}{}", app.config_path().empty() ? "" : app.config_path() + ": ", error.what());
+    return 2;
+  }
+  try {
+    transport::Node node(app.NodeOptions());
+    HapticsService service(app, config, node);
+    service.Run();
+  } catch (const std::exception& error) {
+    spdlog::error("{}", error.what());
+    return 1;
+  }
+  return 0;
+}
