@@ -62,7 +62,7 @@ struct Recorder {
   std::map<std::string, tentacle::telemetry::ProcessHealth> health_start, health_now;
   bool steady = false;
   // Calibration.
-  msg::CalibrationPhase calibration_phase = msg::PHASE_IDLE;
+  std::set<int> channels_accepted;
   std::string calibration_reason;
 };
 
@@ -106,8 +106,12 @@ int main(int argc, char** argv) {
     spdlog::error("{}", error.what());
     return 2;
   }
+  // Each channel plays its own phases in order; the channels run in parallel.
+  std::map<std::uint32_t, double> channel_duration_s;
+  for (const auto& phase : scenario.phases()) channel_duration_s[phase.channel()] += phase.duration_s();
   double duration_s = 0.0;
-  for (const auto& phase : scenario.phases()) duration_s += phase.duration_s();
+  for (const auto& [channel, d] : channel_duration_s) duration_s = std::max(duration_s, d);
+  const int channels = static_cast<int>(std::max<std::uint32_t>(1, scenario.emg().channel_count()));
   const std::int64_t t0_ns = start_at_ns > 0 ? static_cast<std::int64_t>(start_at_ns)
                                              : transport::RealtimeNs() + 3'000'000'000LL;
 
@@ -181,8 +185,11 @@ int main(int argc, char** argv) {
         transport::topic::kCalibrationState,
         [&](const msg::CalibrationState& s, const transport::ReceiveInfo&) {
           std::lock_guard<std::mutex> lock(rec.mutex);
-          rec.calibration_phase = s.phase();
-          rec.calibration_reason = s.reason().to_string();
+          if (s.phase() == msg::PHASE_DONE) rec.channels_accepted.insert(s.channel());
+          if (s.phase() == msg::PHASE_REJECTED) {
+            rec.calibration_reason = "channel " + std::to_string(s.channel()) + ": " +
+                                     s.reason().to_string();
+          }
         });
     auto request_writer =
         node.CreateWriter<msg::CalibrationRequest>(transport::topic::kCalibrationRequest);
@@ -220,22 +227,26 @@ int main(int argc, char** argv) {
                  static_cast<double>(t0_ns - transport::RealtimeNs()) / 1e9);
     const double rest_s = scenario.calibration_rest_s();
     const double mvc_s = scenario.calibration_mvc_s();
-    if (rest_s > 0 && mvc_s > 0) {
-      // Inside the scenario's rest and MVC phases, with margins for the start of each.
-      sleep_until_ns(t0_ns + 200'000'000);
+    // One calibration per channel, in turn, inside the scenario's rest and MVC phases of that
+    // channel (with margins for the start of each phase).
+    for (int c = 0; c < channels && rest_s > 0 && mvc_s > 0; ++c) {
+      const std::int64_t begin_ns = t0_ns + static_cast<std::int64_t>(c * (rest_s + mvc_s) * 1e9);
+      sleep_until_ns(begin_ns + 200'000'000);
+      if (app.StopRequested()) return 130;
       msg::CalibrationRequest request;
       request.command(msg::CALIBRATION_START);
       request.method(msg::CALIBRATION_MVC);
       request.user(user);
-      request.channel(0);
+      request.channel(static_cast<std::uint8_t>(c));
       request.rest_duration_s(static_cast<float>(rest_s - 0.4));
       request.contraction_duration_s(static_cast<float>(mvc_s));
       request.reference_activation(1.0F);
       request_writer->Write(request);
-      spdlog::info("calibration requested for {}", user);
+      spdlog::info("calibration of channel {} requested for {}", c, user);
     }
     const std::int64_t end_ns = t0_ns + static_cast<std::int64_t>((duration_s + 1.0) * 1e9);
-    const std::int64_t steady_ns = t0_ns + static_cast<std::int64_t>((rest_s + mvc_s + 1.0) * 1e9);
+    const std::int64_t steady_ns =
+        t0_ns + static_cast<std::int64_t>((channels * (rest_s + mvc_s) + 1.0) * 1e9);
     sleep_until_ns(steady_ns);
     {
       std::lock_guard<std::mutex> lock(rec.mutex);
@@ -247,9 +258,10 @@ int main(int argc, char** argv) {
     std::lock_guard<std::mutex> lock(rec.mutex);
     nlohmann::json summary;
     summary["scenario"] = scenario.name();
-    summary["calibration"] = rec.calibration_phase == msg::PHASE_DONE       ? "accepted"
-                             : rec.calibration_phase == msg::PHASE_REJECTED ? "rejected"
-                                                                            : "not finished";
+    const bool calibrated = static_cast<int>(rec.channels_accepted.size()) == channels;
+    summary["calibration"] = calibrated                        ? "accepted"
+                             : !rec.calibration_reason.empty() ? "rejected"
+                                                               : "not finished";
     if (!rec.calibration_reason.empty()) summary["calibration_reason"] = rec.calibration_reason;
     summary["response_latency_ms"] = {{"p50", Percentile(rec.response_ms, 0.5)},
                                       {"p99", Percentile(rec.response_ms, 0.99)},
@@ -275,7 +287,7 @@ int main(int argc, char** argv) {
       std::ofstream out(summary_path);
       out << text << "\n";
     }
-    return rec.calibration_phase == msg::PHASE_DONE ? 0 : 1;
+    return calibrated ? 0 : 1;
   } catch (const std::exception& error) {
     spdlog::error("{}", error.what());
     return 1;

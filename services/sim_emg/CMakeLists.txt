@@ -1,0 +1,12 @@
+# tentacle-sim-emg: the acquisition board simulated on a pty (docs/acquisition-board.md).
+tentacle_cc_binary(NAME tentacle-sim-emg SRCS sim_emg_main.cc
+  DEPS tentacle::app tentacle::board tentacle::board_scenario tentacle::config
+       nlohmann_json::nlohmann_json spdlog::spdlog)
+
+# The real binary as a process, read through the real host reader.
+tentacle_cc_test(NAME sim_emg_test SRCS test/sim_emg_test.cc
+  DEPS tentacle::board tentacle::test_support nlohmann_json::nlohmann_json
+  LABELS multiprocess TIMEOUT 120)
+if(TARGET sim_emg_test)
+  add_dependencies(sim_emg_test tentacle-sim-emg)
+endif()
