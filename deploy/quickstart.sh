@@ -1,10 +1,17 @@
 #!/usr/bin/env bash
-# The README's first command: installs what is missing, builds, and runs the main job with the
-# live monitor. Until the simulated rig exists the main job is the transport demo: a 1 kHz
-# source, a relay, and tentacle-monitor. Runs for TENTACLE_DEMO_SECONDS (default 20; 0 = until
-# Ctrl-C).
+# The README's first command: installs what is missing, builds, and runs the main job: the
+# simulated rig (deploy/sim-rig) with the whole loop, the live monitor and the scripted grasp of
+# the paper's 200 g, 4.7 cm cylinder; it ends by printing the session's summary
+# (build/summary.json). Works with or without a terminal.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash deploy/install-deps.sh
 bash deploy/build.sh
-exec bash deploy/run-demo.sh
+build_dir=${TENTACLE_BUILD_DIR:-build}
+status=0
+"$build_dir/bin/tentacle-launch" deploy/sim-rig/manifest.txtpb \
+  --summary-json "$build_dir/summary.json" || status=$?
+echo
+echo "Summary of the session ($build_dir/summary.json):"
+cat "$build_dir/summary.json" 2>/dev/null || echo "(no summary: the session did not finish)"
+exit $status

@@ -56,6 +56,9 @@ std::string CheckConfig(const tentacle::config::ActuationServiceConfig& c) {
     return "velocity_limit_rad_s: must be in (0, 24.5]";
   }
   if (c.max_consecutive_bus_errors() == 0) return "max_consecutive_bus_errors: must be >= 1";
+  if (!(c.profile_acceleration_rad_s2() >= 0) || c.profile_acceleration_rad_s2() > 12000) {
+    return "profile_acceleration_rad_s2: outside [0, 12000]";
+  }
   if (c.return_delay_us() > 508 || c.return_delay_us() % 2 != 0) {
     return "return_delay_us: an even number up to 508";
   }
@@ -147,6 +150,9 @@ class ActuationService {
       options.bus_watchdog_units = static_cast<std::uint8_t>(config_.bus_watchdog_ms() / 20);
       options.velocity_limit_raw = dxl::xm430::VelocityRaw(config_.velocity_limit_rad_s());
       options.fast_sync_read = config_.fast_sync_read();
+      // Profile Acceleration unit: 214.577 rev/min^2 = 0.37453 rad/s^2.
+      options.profile_acceleration_raw = static_cast<std::int32_t>(
+          std::lround(config_.profile_acceleration_rad_s2() / (214.577 * 2 * 3.14159265358979 / 3600)));
       pair_.reset();
       bus_.reset();
       bus_.emplace(tentacle::serial::SerialPort(config_.device(), static_cast<int>(config_.baud())),
@@ -158,7 +164,10 @@ class ActuationService {
         bus_->Ping(id, &firmware);
         const std::uint8_t hardware = pair_->HardwareError(id);
         if (hardware != 0) {
-          spdlog::warn("ID {} reports hardware error 0x{:02x}; rebooting it", id, hardware);
+          spdlog::warn("ID {} reports hardware error 0x{:02x}; rebooting it (its multi-turn "
+                       "position restarts within one turn: uncoil to full extension and restart "
+                       "tentacle-actuation to re-home)",
+                       id, hardware);
           bus_->Reboot(id);
           std::this_thread::sleep_for(std::chrono::milliseconds(100));
         }
@@ -173,7 +182,9 @@ class ActuationService {
                    firmware[0], firmware[1], config_.bus_watchdog_ms());
       state_ = msg::ACTUATOR_INACTIVE;
       consecutive_errors_ = 0;
-      rest_known_ = false;
+      // The rest position is taken once, at the first configuration (the tentacle is extended
+      // when actuation starts). A reconfiguration after a fault keeps it: the servos' multi-turn
+      // position survives a bus error, but not a reboot, which the log then says.
       return true;
     } catch (const std::exception& error) {
       if (last_configure_error_ != error.what()) {
@@ -274,7 +285,8 @@ class ActuationService {
       m.current_ma(static_cast<float>(states[i].current_ma));
       m.bus_time_ns(bus_time);
       m.goal_write_time_ns(write_time);
-      const int sign = i == 0 ? config_.coil_servo_sign() : -config_.release_servo_sign();
+      // Each servo turns by its sign times the coiling: both report the same rotation.
+      const int sign = i == 0 ? config_.coil_servo_sign() : config_.release_servo_sign();
       m.rotation_deg(static_cast<float>((states[i].position_rad - rest_rad_[i]) * sign * kRadToDeg));
       m.stop_reason(static_cast<std::uint8_t>(out.reason));
       state_writer_->Write(m, origin);

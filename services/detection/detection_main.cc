@@ -40,7 +40,7 @@ detection::ContactDetectorConfig FromSettings(const tentacle::config::ContactDet
 class DetectionService {
  public:
   DetectionService(const tentacle::config::DetectionServiceConfig& config, transport::Node& node)
-      : detector_config_(FromSettings(config.detector())) {
+      : detector_config_(FromSettings(config.detector())), coil_only_(config.coil_only()) {
     if (config.motor_ids_size() == 0) {
       watched_.emplace(1, detection::ContactDetector(detector_config_));
     }
@@ -64,7 +64,17 @@ class DetectionService {
     const auto before = detector.phase();
     // The goal velocity, not the present one: a stalled tentacle slows down just as the contact
     // is being confirmed, which must not end the motion.
-    auto hit = detector.Update(t_s, m.current_ma(), m.goal_velocity_rad_s());
+    // The coiling servo's goal is positive while coiling (the actuation sign convention).
+    const double goal = m.goal_velocity_rad_s();
+    auto hit = detector.Update(t_s, m.current_ma(), coil_only_ && goal < 0 ? 0.0 : goal);
+    if (detector.phase() != before) {
+      spdlog::debug("servo {} at {:.0f} deg: {} -> {} (mu {:.0f}, sigma {:.0f}, threshold {:.0f} "
+                    "mA/s; slope {:.0f} mA/s, current {:.0f} mA)",
+                    m.motor_id(), m.rotation_deg(), detection::PhaseName(before),
+                    detection::PhaseName(detector.phase()), detector.mean_ma_s(),
+                    detector.std_ma_s(), detector.threshold_ma_s(), detector.slope_ma_s(),
+                    detector.filtered_ma());
+    }
     if (hit) {
       event_.kind(msg::CONTACT_DETECTED);
       event_.motor_id(m.motor_id());
@@ -91,6 +101,7 @@ class DetectionService {
   }
 
   detection::ContactDetectorConfig detector_config_;
+  bool coil_only_ = true;
   std::map<std::uint8_t, detection::ContactDetector> watched_;
   std::int64_t start_ns_ = 0;
   std::mutex mutex_;

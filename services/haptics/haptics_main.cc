@@ -57,7 +57,6 @@ class HapticsService {
         static_cast<std::int64_t>(1e9 / config_.update_rate_hz()));
     auto next = std::chrono::steady_clock::now();
     double next_connect_s = 0.0;
-    int tick = 0;
     while (!app_.StopRequested()) {
       const double now_s = MonoS();
       if (!band_ && now_s >= next_connect_s) Connect(now_s, next_connect_s);
@@ -77,8 +76,7 @@ class HapticsService {
         out.tactor_count = zones_.config().tactor_count;
       }
       Command(out);
-      if (tick % 5 == 0 || out.zone_changed) PublishTentacle(rotation, out, stop_reason);
-      ++tick;
+      PublishTentacle(rotation, out, stop_reason);
       next += period;
       std::this_thread::sleep_until(next);
       if (std::chrono::steady_clock::now() > next + 10 * period) next = std::chrono::steady_clock::now();

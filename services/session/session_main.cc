@@ -46,6 +46,7 @@ struct Recorder {
   bool intention = false;
   std::int64_t pending_onset_origin_ns = 0;  // crossing waiting for its first goal on the bus
   std::vector<double> response_ms;
+  std::vector<double> emg_to_bus_ms;  // every goal on the bus that came from a command
   // Contact.
   double contact_motor_deg = 0.0;
   bool object_present = false;
@@ -90,6 +91,7 @@ int main(int argc, char** argv) {
   std::string scenario_path, summary_path, user = "sim", wait_for = "sensing,control,actuation";
   double start_at_ns = 0;
   double timeout_s = 120;
+  std::string motor_csv;
   app.flags().AddString("scenario", "scenario file (deploy/scenarios/*.txtpb)", &scenario_path);
   app.flags().AddString("summary-json", "write the summary here as JSON", &summary_path);
   app.flags().AddString("user", "user name of the calibration profile", &user);
@@ -97,6 +99,10 @@ int main(int argc, char** argv) {
                         &start_at_ns);
   app.flags().AddString("wait-for", "comma list of processes that must be alive first", &wait_for);
   app.flags().AddDouble("timeout-s", "give up after this long", &timeout_s);
+  app.flags().AddString("motor-csv",
+                        "also record the coiling servo as CSV (t_s,current_ma,velocity,rotation_deg; "
+                        "tentacle-detect reads it)",
+                        &motor_csv);
   if (auto code = app.Parse(argc, argv)) return *code;
   tentacle::config::Scenario scenario;
   try {
@@ -116,6 +122,15 @@ int main(int argc, char** argv) {
                                              : transport::RealtimeNs() + 3'000'000'000LL;
 
   Recorder rec;
+  std::FILE* motor_log = nullptr;
+  if (!motor_csv.empty()) {
+    motor_log = std::fopen(motor_csv.c_str(), "w");
+    if (motor_log == nullptr) {
+      spdlog::error("--motor-csv: cannot write {}", motor_csv);
+      return 2;
+    }
+    std::fprintf(motor_log, "t_s,current_ma,velocity,rotation_deg\n");
+  }
   rec.object_present = scenario.object().present();
   rec.contact_motor_deg = scenario.object().contact_motor_deg();
   try {
@@ -133,11 +148,21 @@ int main(int argc, char** argv) {
         transport::topic::kMotorState, [&](const msg::MotorState& m, const transport::ReceiveInfo&) {
           if (m.motor_id() != 1) return;
           std::lock_guard<std::mutex> lock(rec.mutex);
+          if (motor_log != nullptr && m.bus_time_ns() != 0) {
+            std::fprintf(motor_log, "%.6f,%.2f,%.4f,%.2f\n",
+                         static_cast<double>(m.bus_time_ns() - t0_ns) / 1e9, m.current_ma(),
+                         m.goal_velocity_rad_s(), m.rotation_deg());
+          }
           if (rec.pending_onset_origin_ns != 0 && m.goal_velocity_rad_s() != 0.0F &&
               m.goal_write_time_ns() >= rec.pending_onset_origin_ns) {
             rec.response_ms.push_back(
                 static_cast<double>(m.goal_write_time_ns() - rec.pending_onset_origin_ns) / 1e6);
             rec.pending_onset_origin_ns = 0;
+          }
+          if (m.goal_velocity_rad_s() != 0.0F && m.header().origin_time_ns() != 0 &&
+              m.goal_write_time_ns() > m.header().origin_time_ns()) {
+            rec.emg_to_bus_ms.push_back(
+                static_cast<double>(m.goal_write_time_ns() - m.header().origin_time_ns()) / 1e6);
           }
           rec.max_rotation_deg = std::max(rec.max_rotation_deg, static_cast<double>(m.rotation_deg()));
           if (rec.object_present && rec.contact_time_ns == 0 &&
@@ -267,6 +292,7 @@ int main(int argc, char** argv) {
                                       {"p99", Percentile(rec.response_ms, 0.99)},
                                       {"max", Percentile(rec.response_ms, 1.0)},
                                       {"trials", rec.response_ms.size()}};
+    summary["response_latency_trials_ms"] = rec.response_ms;
     summary["object_present"] = rec.object_present;
     summary["contact_detected"] = rec.detection_time_ns != 0;
     summary["contact_detection_delay_ms"] =
@@ -279,7 +305,35 @@ int main(int argc, char** argv) {
     summary["max_active_tactors"] = rec.max_active_tactors;
     summary["deadline_misses_steady_state"] = SumMisses(rec.health_now) - SumMisses(rec.health_start);
     summary["samples_lost"] = SumLost(rec.health_now);
-    summary["processes"] = rec.health_now.size();
+    // Where the misses and losses happened, for whoever has to chase them.
+    nlohmann::json by_endpoint = nlohmann::json::array();
+    for (const auto& [name, p] : rec.health_now) {
+      for (const auto& e : p.endpoints) {
+        std::uint64_t before = 0;
+        if (auto it = rec.health_start.find(name); it != rec.health_start.end()) {
+          for (const auto& b : it->second.endpoints) {
+            if (b.topic == e.topic && b.role == e.role) before = b.deadline_missed_total;
+          }
+        }
+        const std::uint64_t missed = e.deadline_missed_total - before;
+        if (missed == 0 && e.samples_lost_total == 0) continue;
+        by_endpoint.push_back({{"process", name},
+                               {"topic", e.topic},
+                               {"role", e.role == tentacle::telemetry::EndpointRole::kWriter
+                                            ? "writer"
+                                            : "reader"},
+                               {"deadline_misses_steady_state", missed},
+                               {"samples_lost", e.samples_lost_total}});
+      }
+    }
+    summary["misses_by_endpoint"] = by_endpoint;
+    // EMG sample acquired -> goal velocity on the bus, over every bus write during motion.
+    summary["emg_to_bus_latency_ms"] = {{"p50", Percentile(rec.emg_to_bus_ms, 0.5)},
+                                        {"p99", Percentile(rec.emg_to_bus_ms, 0.99)},
+                                        {"max", Percentile(rec.emg_to_bus_ms, 1.0)},
+                                        {"samples", rec.emg_to_bus_ms.size()}};
+    if (motor_log != nullptr) std::fclose(motor_log);
+    motor_log = nullptr;
     const std::string text = summary.dump(2);
     std::printf("SUMMARY %s\n", summary.dump().c_str());
     std::fflush(stdout);

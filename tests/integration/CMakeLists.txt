@@ -6,3 +6,10 @@ add_dependencies(transport_multiprocess_test tentacle-demo-source tentacle-demo-
 tentacle_cc_test(NAME geometry_tool_test SRCS geometry_tool_test.cc
   DEPS tentacle::test_support nlohmann_json::nlohmann_json LABELS tool TIMEOUT 120)
 add_dependencies(geometry_tool_test tentacle-geometry)
+
+tentacle_cc_test(NAME sim_rig_test SRCS sim_rig_test.cc
+  DEPS tentacle::test_support nlohmann_json::nlohmann_json LABELS multiprocess TIMEOUT 400
+  RUN_SERIAL)
+add_dependencies(sim_rig_test tentacle-launch tentacle-sim-emg tentacle-sim-dynamixel
+  tentacle-sim-band tentacle-sensing tentacle-control tentacle-actuation tentacle-detection
+  tentacle-haptics tentacle-monitor tentacle-session)

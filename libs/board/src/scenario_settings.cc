@@ -26,6 +26,7 @@ SynthSettings SynthSettingsFromScenario(const config::Scenario& scenario) {
   s.fatigue_per_s = emg.fatigue_per_s();
   s.band_low_hz = emg.band_low_hz();
   s.band_high_hz = emg.band_high_hz();
+  s.amplitude_fluctuation = emg.amplitude_fluctuation();
   for (const config::ActivationPhase& phase : scenario.phases()) {
     ActivationPhase p;
     p.label = phase.label();

@@ -43,15 +43,32 @@ std::string Expand(const std::string& text, const Variables& variables) {
       out += text.substr(pos);
       break;
     }
-    const std::size_t end = text.find('}', start);
-    if (end == std::string::npos) throw std::invalid_argument("unterminated ${ in '" + text + "'");
+    // The matching brace: a default may itself hold ${...}.
+    std::size_t end = start + 2;
+    for (int depth = 1; end < text.size(); ++end) {
+      if (text.compare(end, 2, "${") == 0) {
+        ++depth;
+        ++end;
+      } else if (text[end] == '}' && --depth == 0) {
+        break;
+      }
+    }
+    if (end >= text.size()) throw std::invalid_argument("unterminated ${ in '" + text + "'");
     out += text.substr(pos, start - pos);
-    const std::string name = text.substr(start + 2, end - start - 2);
+    std::string name = text.substr(start + 2, end - start - 2);
+    // ${NAME:-default}: the default when NAME is not set.
+    std::string fallback;
+    bool has_fallback = false;
+    if (auto sep = name.find(":-"); sep != std::string::npos) {
+      fallback = name.substr(sep + 2);
+      name = name.substr(0, sep);
+      has_fallback = true;
+    }
     auto it = variables.find(name);
-    if (it == variables.end()) {
+    if (it == variables.end() && !has_fallback) {
       throw std::invalid_argument("unknown variable ${" + name + "} in '" + text + "'");
     }
-    out += it->second;
+    out += it != variables.end() ? it->second : Expand(fallback, variables);
     pos = end + 1;
   }
   return out;

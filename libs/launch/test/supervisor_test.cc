@@ -144,6 +144,8 @@ TEST(Manifest, ResolvesAndValidates) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("no-such-binary-anywhere"), std::string::npos);
   }
+  EXPECT_EQ(Expand("${NOPE:-${RUN_DIR}/a}", vars), "/tmp/x/a");
+  EXPECT_EQ(Expand("${DOMAIN:-9}", vars), "7");
   config::ParseText(R"(services { name: "x" command: "sh" args: "${NOPE}" })", "b", bad);
   EXPECT_THROW(ResolveServices(bad, "", "", vars), std::invalid_argument);
   config::ParseText(R"(services { name: "x" command: "sh" } services { name: "x" command: "sh" })",
