@@ -13,3 +13,9 @@ tentacle_cc_test(NAME sim_rig_test SRCS sim_rig_test.cc
 add_dependencies(sim_rig_test tentacle-launch tentacle-sim-emg tentacle-sim-dynamixel
   tentacle-sim-band tentacle-sensing tentacle-control tentacle-actuation tentacle-detection
   tentacle-haptics tentacle-monitor tentacle-session)
+
+tentacle_cc_test(NAME actuation_safety_test SRCS actuation_safety_test.cc
+  DEPS tentacle::test_support tentacle::transport nlohmann_json::nlohmann_json
+  LABELS multiprocess TIMEOUT 120)
+add_dependencies(actuation_safety_test tentacle-sim-dynamixel tentacle-actuation
+  tentacle-demo-commander tentacle-monitor)

@@ -1,0 +1,130 @@
+// Actuation's safety against a lost controller, with real processes on loopback (domain 66): the
+// simulated servos, tentacle-actuation, a stand-in control (tentacle-demo-commander publishing
+// the velocity command) and the monitor. Killing control (SIGKILL) must stop the motors within
+// one command deadline (20 ms) plus a bus cycle, the monitor must show control gone, and a
+// restarted control must resume the motion.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <mutex>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "process.h"
+#include "tentacle/transport/clock.h"
+#include "tentacle/transport/writer.h"
+
+namespace tentacle::testing {
+namespace {
+
+using std::chrono::milliseconds;
+
+struct Watch {
+  std::mutex mutex;
+  float goal = 0.0F;
+  std::uint8_t reason = 0;
+  std::int64_t stop_time_ns = 0;   // first MotorState with a zero goal after motion
+  std::int64_t move_time_ns = 0;   // newest MotorState with a nonzero goal
+  bool moving = false;
+};
+
+TEST(ActuationSafety, KillingControlStopsTheMotorsAndRestartResumes) {
+  const std::string dir = ::testing::TempDir() + "/actuation_safety";
+  std::filesystem::create_directories(dir);
+  const std::string link = dir + "/dxl";
+  const std::vector<std::string> domain = {"--domain", "66"};
+  ChildProcess sim(BinPath("tentacle-sim-dynamixel"), {"--link", link, "--log-level", "warn"}, {},
+                   dir + "/sim.stderr");
+  ASSERT_TRUE(sim.WaitForLine([](const std::string& l) { return l.find("ready") != std::string::npos; },
+                              milliseconds(10000)));
+  std::vector<std::string> act_args = {"--device", link, "--domain", "66"};
+  ChildProcess actuation(BinPath("tentacle-actuation"), act_args, {}, dir + "/actuation.stderr");
+  ChildProcess monitor(BinPath("tentacle-monitor"),
+                       {"--domain", "66", "--json", "--interval-ms", "50", "--log-level", "warn"});
+
+  transport::NodeOptions options;
+  options.name = "safety-test";
+  options.domain_id = 66;
+  options.publish_health = false;
+  transport::Node node(options);
+  Watch watch;
+  auto reader = node.CreateReader<msg::MotorState>(
+      transport::topic::kMotorState, [&](const msg::MotorState& m, const transport::ReceiveInfo&) {
+        if (m.motor_id() != 1) return;
+        std::lock_guard<std::mutex> lock(watch.mutex);
+        watch.goal = m.goal_velocity_rad_s();
+        watch.reason = m.stop_reason();
+        if (m.goal_velocity_rad_s() != 0.0F) {
+          watch.moving = true;
+          watch.move_time_ns = m.goal_write_time_ns();
+          watch.stop_time_ns = 0;
+        } else if (watch.moving && watch.stop_time_ns == 0) {
+          watch.stop_time_ns = m.goal_write_time_ns();
+        }
+      });
+  auto wait_until = [&](const std::function<bool()>& done, milliseconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (!done()) {
+      if (std::chrono::steady_clock::now() > end) return false;
+      std::this_thread::sleep_for(milliseconds(5));
+    }
+    return true;
+  };
+  auto moving_now = [&] {
+    std::lock_guard<std::mutex> lock(watch.mutex);
+    return watch.goal != 0.0F;
+  };
+
+  auto control = std::make_unique<ChildProcess>(
+      BinPath("tentacle-demo-commander"),
+      std::vector<std::string>{"--domain", "66", "--velocity", "1.0", "--log-level", "warn"});
+  ASSERT_TRUE(wait_until(moving_now, milliseconds(20000))) << "the servos never moved";
+  std::this_thread::sleep_for(milliseconds(300));
+
+  const std::int64_t kill_ns = transport::RealtimeNs();
+  ASSERT_TRUE(control->Signal(SIGKILL));
+  ASSERT_TRUE(wait_until([&] { return !moving_now(); }, milliseconds(2000)))
+      << "the motors kept moving after control died";
+  std::int64_t stop_ns = 0;
+  std::uint8_t reason = 0;
+  {
+    std::lock_guard<std::mutex> lock(watch.mutex);
+    stop_ns = watch.stop_time_ns;
+    reason = watch.reason;
+  }
+  const double stop_after_ms = static_cast<double>(stop_ns - kill_ns) / 1e6;
+  std::printf("goal zero on the bus %.1f ms after control was killed (reason %u)\n", stop_after_ms,
+              reason);
+  // The last command left at most 1 ms before the kill; the 20 ms deadline, then the next of
+  // the 2 ms bus cycles, plus scheduling slack on a shared machine.
+  EXPECT_LE(stop_after_ms, 20.0 + 2.0 + 8.0);
+  EXPECT_TRUE(reason == 2 || reason == 3) << "stop reason " << static_cast<int>(reason);
+
+  // The monitor shows control gone.
+  auto gone = monitor.WaitForLine(
+      [](const std::string& line) {
+        auto j = nlohmann::json::parse(line, nullptr, false);
+        if (j.is_discarded()) return false;
+        for (const auto& p : j["processes"]) {
+          if (p["process"] == "control" && p["state"] == "gone") return true;
+        }
+        return false;
+      },
+      milliseconds(3000));
+  EXPECT_TRUE(gone.has_value()) << "the monitor never showed control gone";
+
+  // A new control resumes the loop.
+  control = std::make_unique<ChildProcess>(
+      BinPath("tentacle-demo-commander"),
+      std::vector<std::string>{"--domain", "66", "--velocity", "1.0", "--log-level", "warn"});
+  EXPECT_TRUE(wait_until(moving_now, milliseconds(10000))) << "the loop did not resume";
+  control->Stop();
+  EXPECT_EQ(actuation.Stop(), 0);
+}
+
+}  // namespace
+}  // namespace tentacle::testing
