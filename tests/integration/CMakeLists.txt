@@ -18,4 +18,4 @@ tentacle_cc_test(NAME actuation_safety_test SRCS actuation_safety_test.cc
   DEPS tentacle::test_support tentacle::transport nlohmann_json::nlohmann_json
   LABELS multiprocess TIMEOUT 120)
 add_dependencies(actuation_safety_test tentacle-sim-dynamixel tentacle-actuation
-  tentacle-demo-commander tentacle-monitor)
+  tentacle-demo-commander tentacle-monitor tentacle-demo-envelope tentacle-control)

@@ -7,6 +7,7 @@
 #include <signal.h>
 
 #include <atomic>
+#include <fstream>
 #include <filesystem>
 #include <functional>
 #include <mutex>
@@ -126,5 +127,57 @@ TEST(ActuationSafety, KillingControlStopsTheMotorsAndRestartResumes) {
   EXPECT_EQ(actuation.Stop(), 0);
 }
 
+// tentacle-sensing replaced by another process publishing tentacle/emg/envelope (domain 67): the
+// real tentacle-control, with a stored profile, turns it into motion of the simulated servos.
+TEST(Replaceability, SensingReplacedByAnotherProcess) {
+  const std::string dir = ::testing::TempDir() + "/replace_sensing";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir + "/profiles/t");
+  {
+    std::ofstream profile(dir + "/profiles/t/channel0.txtpb");
+    profile << "user: \"t\" channel: 0 method: MVC rest_level: 3 rest_spread: 0.5 "
+               "reference_level: 100 reference_activation: 1\n";
+    std::ofstream config(dir + "/control.txtpb");
+    config << "profile_dir: \"" << dir << "/profiles\" user: \"t\"\n";
+  }
+  const std::string link = dir + "/dxl";
+  ChildProcess sim(BinPath("tentacle-sim-dynamixel"), {"--link", link, "--log-level", "warn"}, {},
+                   dir + "/sim.stderr");
+  ASSERT_TRUE(sim.WaitForLine([](const std::string& l) { return l.find("ready") != std::string::npos; },
+                              milliseconds(10000)));
+  ChildProcess actuation(BinPath("tentacle-actuation"), {"--device", link, "--domain", "67"}, {},
+                         dir + "/actuation.stderr");
+  ChildProcess control(BinPath("tentacle-control"),
+                       {"--domain", "67", "--config", dir + "/control.txtpb"}, {},
+                       dir + "/control.stderr");
+  ChildProcess replacement(BinPath("tentacle-demo-envelope"),
+                           {"--domain", "67", "--rest", "3", "--level", "70", "--start-s", "3"},
+                           {}, dir + "/envelope.stderr");
+  transport::NodeOptions options;
+  options.name = "replace-test";
+  options.domain_id = 67;
+  options.publish_health = false;
+  transport::Node node(options);
+  std::atomic<float> goal{0.0F};
+  std::atomic<float> rotation{0.0F};
+  auto reader = node.CreateReader<msg::MotorState>(
+      transport::topic::kMotorState, [&](const msg::MotorState& m, const transport::ReceiveInfo&) {
+        if (m.motor_id() != 1) return;
+        goal = m.goal_velocity_rad_s();
+        rotation = m.rotation_deg();
+      });
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (goal.load() <= 0.0F && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  EXPECT_GT(goal.load(), 0.0F) << "the replacement's envelope never moved the tentacle";
+  std::this_thread::sleep_for(milliseconds(500));
+  EXPECT_GT(rotation.load(), 5.0F);
+  replacement.Stop();
+  control.Stop();
+  EXPECT_EQ(actuation.Stop(), 0);
+}
+
 }  // namespace
 }  // namespace tentacle::testing
+
