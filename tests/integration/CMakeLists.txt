@@ -19,3 +19,10 @@ tentacle_cc_test(NAME actuation_safety_test SRCS actuation_safety_test.cc
   LABELS multiprocess TIMEOUT 120)
 add_dependencies(actuation_safety_test tentacle-sim-dynamixel tentacle-actuation
   tentacle-demo-commander tentacle-monitor tentacle-demo-envelope tentacle-control)
+
+tentacle_cc_test(NAME manifests_test SRCS manifests_test.cc DEPS tentacle::test_support
+  LABELS tool TIMEOUT 60)
+add_dependencies(manifests_test tentacle-launch tentacle-session tentacle-sensing
+  tentacle-control tentacle-actuation tentacle-detection tentacle-haptics tentacle-monitor
+  tentacle-sim-emg tentacle-sim-dynamixel tentacle-sim-band tentacle-demo-source
+  tentacle-demo-relay)

@@ -1,0 +1,40 @@
+// Every shipped manifest parses, names existing executables and expands its variables
+// (tentacle-launch --list), and the three-host one splits the services over the three hosts.
+#include <gtest/gtest.h>
+
+#include "process.h"
+
+namespace tentacle::testing {
+namespace {
+
+std::vector<std::string> List(const std::string& manifest, const std::string& host) {
+  std::vector<std::string> args = {std::string(TENTACLE_SOURCE_DIR) + "/deploy/" + manifest,
+                                   "--list", "--log-level", "warn"};
+  if (!host.empty()) args.insert(args.end(), {"--host", host});
+  ChildProcess launch(BinPath("tentacle-launch"), args);
+  auto status = launch.Wait(std::chrono::seconds(20));
+  EXPECT_EQ(status.value_or(-1), 0) << manifest;
+  return launch.AllLines();
+}
+
+TEST(Manifests, SimRigListsEveryService) {
+  auto lines = List("sim-rig/manifest.txtpb", "");
+  EXPECT_EQ(lines.size(), 10u);
+  std::string all;
+  for (const auto& l : lines) all += l + "\n";
+  for (const char* name : {"sim-emg:", "sim-dxl:", "sim-band:", "sensing:", "control:",
+                           "actuation:", "detection:", "haptics:", "monitor:", "session:"}) {
+    EXPECT_NE(all.find(name), std::string::npos) << name;
+  }
+  EXPECT_EQ(all.find("${"), std::string::npos) << "unexpanded variable:\n" << all;
+}
+
+TEST(Manifests, ThreeHostSplitsTheServices) {
+  EXPECT_EQ(List("three-host/manifest.txtpb", "board").size(), 1u);
+  EXPECT_EQ(List("three-host/manifest.txtpb", "band").size(), 1u);
+  EXPECT_EQ(List("three-host/manifest.txtpb", "desktop").size(), 4u);
+  EXPECT_EQ(List("transport-demo/manifest.txtpb", "").size(), 3u);
+}
+
+}  // namespace
+}  // namespace tentacle::testing
