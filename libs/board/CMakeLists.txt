@@ -4,9 +4,9 @@
 set(TENTACLE_BOARD_FIRMWARE_DIR ${PROJECT_SOURCE_DIR}/firmware/acquisition_board)
 
 tentacle_cc_library(NAME board
-  SRCS src/frame.cc src/frame_fuzz.cc src/board_reader.cc src/biquad.cc src/random.cc
-       src/emg_synth.cc src/adc_recording.cc
-  DEPS tentacle::serial)
+  SRCS src/frame.cc src/frame_fuzz.cc src/board_reader.cc src/random.cc src/emg_synth.cc
+       src/adc_recording.cc
+  DEPS tentacle::serial tentacle::dsp tentacle::random)
 # board_frame.h is the firmware's: one copy of the layout and CRCs for both sides.
 target_include_directories(tentacle_board PUBLIC $<BUILD_INTERFACE:${TENTACLE_BOARD_FIRMWARE_DIR}>)
 
@@ -18,11 +18,11 @@ tentacle_cc_test(NAME board_test
        test/adc_recording_test.cc test/scenario_settings_test.cc
        test/synthetic_vs_real_test.cc
   DEPS tentacle::board tentacle::board_scenario LABELS unit)
-tentacle_cc_test(NAME board_synth_test SRCS test/emg_synth_test.cc test/biquad_random_test.cc
+tentacle_cc_test(NAME board_synth_test SRCS test/emg_synth_test.cc test/rng_test.cc
   DEPS tentacle::board LABELS unit)
-# Its own binary: it replaces the global operator new/delete.
-tentacle_cc_test(NAME board_alloc_test SRCS test/board_alloc_test.cc DEPS tentacle::board
-  LABELS unit)
+# Its own binary: tentacle::alloc_counter replaces the global operator new/delete.
+tentacle_cc_test(NAME board_alloc_test SRCS test/board_alloc_test.cc
+  DEPS tentacle::board tentacle::alloc_counter LABELS unit)
 
 # The shared header must stay C99: compile it as C, strictly, and check the worked example there.
 if(TENTACLE_BUILD_TESTS)

@@ -6,6 +6,7 @@ tentacle_cc_library(NAME dynamixel_sim
 
 tentacle_cc_test(NAME dynamixel_sim_test SRCS test/servo_endpoint_test.cc
   DEPS tentacle::dynamixel_sim LABELS unit)
-# Its own binary: it replaces the global operator new to count allocations.
+# Its own binary: tentacle::alloc_counter replaces the global operator new/delete to count
+# allocations.
 tentacle_cc_test(NAME dynamixel_sim_no_alloc_test SRCS test/no_alloc_test.cc
-  DEPS tentacle::dynamixel_sim LABELS unit)
+  DEPS tentacle::dynamixel_sim tentacle::alloc_counter LABELS unit)

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "tentacle/dsp/filter_design.h"
+
 namespace tentacle::board {
 
 namespace {
@@ -28,15 +30,20 @@ std::string Num(double value) {
   return out.str();
 }
 
-// Stage order: spectral shape (2 sections), then the 4th-order band-pass (4 sections).
-std::array<Biquad, 6> DesignEmgFilter(const SynthSettings& s) {
+// Stage order: spectral shape (a high- and a low-pass, each two equal real poles, as two
+// first-order sections), then the 4th-order Butterworth band-pass (4 sections).
+dsp::SosCascade DesignEmgFilter(const SynthSettings& s) {
   const double rate = s.sample_rate_hz;
-  return {DesignHighPass(s.shape_low_hz, rate, 0.5),
-          DesignLowPass(s.shape_high_hz, rate, 0.5),
-          DesignHighPass(s.band_low_hz, rate, ButterworthQ(4, 0)),
-          DesignHighPass(s.band_low_hz, rate, ButterworthQ(4, 1)),
-          DesignLowPass(s.band_high_hz, rate, ButterworthQ(4, 0)),
-          DesignLowPass(s.band_high_hz, rate, ButterworthQ(4, 1))};
+  const dsp::SosCascade shape_high = dsp::DesignButterworthHighPass(1, s.shape_low_hz, rate);
+  const dsp::SosCascade shape_low = dsp::DesignButterworthLowPass(1, s.shape_high_hz, rate);
+  dsp::SosCascade filter;
+  filter.Append(shape_high);
+  filter.Append(shape_high);
+  filter.Append(shape_low);
+  filter.Append(shape_low);
+  filter.Append(dsp::DesignButterworthHighPass(4, s.band_low_hz, rate));
+  filter.Append(dsp::DesignButterworthLowPass(4, s.band_high_hz, rate));
+  return filter;
 }
 
 }  // namespace
@@ -158,12 +165,12 @@ EmgSynth::EmgSynth(const SynthSettings& settings) : settings_(settings) {
   max_count_ = static_cast<std::uint16_t>((1u << settings_.adc_bits) - 1u);
 
   // Unit RMS for unit white noise in: divide by the root energy of the impulse response.
-  std::array<Biquad, 6> probe = DesignEmgFilter(settings_);
+  dsp::SosCascade probe = DesignEmgFilter(settings_);
   double energy = 0.0;
   const auto impulse_samples = static_cast<long>(kImpulseSeconds * rate);
   for (long n = 0; n < impulse_samples; ++n) {
     double x = n == 0 ? 1.0 : 0.0;
-    for (Biquad& section : probe) x = section.Process(x);
+    x = probe.Process(x);
     energy += x * x;
   }
   emg_norm_ = 1.0 / std::sqrt(energy);
@@ -223,7 +230,7 @@ bool EmgSynth::Next(std::uint16_t* counts, double* analog) {
         fluctuation_norm_ * std::max(0.0, 1.0 + s.amplitude_fluctuation * ch.fluctuation);
 
     double shaped = ch.emg_rng.Gaussian();
-    for (Biquad& section : ch.emg_filter) shaped = section.Process(shaped);
+    shaped = ch.emg_filter.Process(shaped);
     const double emg =
         s.mvc_amplitude_counts * ch.activation * ch.fatigue_gain * modulation * emg_norm_ * shaped;
     const double noise = s.rest_noise_counts * ch.noise_rng.Gaussian();

@@ -1,29 +1,27 @@
 // The hot paths allocate nothing: decoding a stream frame by frame (with damage in it) and
-// producing synthetic samples. Counts every global operator new of this binary.
+// producing synthetic samples. tentacle::alloc_counter counts every global operator new of this
+// binary.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include <string>
 #include <vector>
 
+#include "alloc_counter.h"
 #include "tentacle/board/emg_synth.h"
 #include "tentacle/board/frame.h"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-
 namespace tentacle::board {
 namespace {
+
+TEST(CountingAllocator, SeesAnAllocation) {
+  // The counter works, so the zeros below mean something.
+  const tentacle::testing::AllocationCounter counter;
+  auto* text = new std::string(std::to_string(tentacle::testing::AllocationCount()) +
+                               " allocations so far, and counting");
+  const std::size_t allocations = counter.count();
+  delete text;
+  EXPECT_GE(allocations, 1u);
+}
 
 TEST(BoardAlloc, DecoderAllocatesNothingPerFrame) {
   std::vector<std::uint8_t> stream;
@@ -42,14 +40,14 @@ TEST(BoardAlloc, DecoderAllocatesNothingPerFrame) {
   FrameDecoder decoder;
   Frame out;
   std::size_t frames = 0;
-  const long before = g_allocations.load();
+  const tentacle::testing::AllocationCounter counter;
   for (std::size_t offset = 0; offset < stream.size();) {
     offset +=
         decoder.Feed(stream.data() + offset, std::min<std::size_t>(29, stream.size() - offset));
     while (decoder.Next(out)) ++frames;
   }
   while (decoder.Flush(out)) ++frames;
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(counter.count(), 0u);
   EXPECT_GT(frames, 4900u);
 }
 
@@ -72,13 +70,13 @@ TEST(BoardAlloc, SynthAllocatesNothingPerSample) {
   FrameHeader header;
   header.channel_count = 8;
   FrameBuffer frame;
-  const long before = g_allocations.load();
+  const tentacle::testing::AllocationCounter counter;
   for (std::uint32_t i = 0; i < 5000; ++i) {
     header.flags = synth.Next(counts, analog) ? kFlagClipped : 0;
     header.seq = i;
     EncodeFrame(header, counts, frame);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(counter.count(), 0u);
 }
 
 }  // namespace

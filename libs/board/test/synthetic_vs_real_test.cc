@@ -4,16 +4,15 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "tentacle/board/adc_recording.h"
-#include "tentacle/board/biquad.h"
 #include "tentacle/board/emg_synth.h"
 #include "tentacle/board/scenario_settings.h"
+#include "tentacle/dsp/filter_design.h"
 
 namespace tentacle::board {
 namespace {
@@ -30,12 +29,9 @@ std::vector<double> BandPass(const std::vector<double>& x) {
   std::vector<double> y;
   for (double v : x) y.push_back(v - mean);
   for (int pass = 0; pass < 2; ++pass) {
-    std::array<Biquad, 4> sections = {
-        DesignHighPass(20, 1000, ButterworthQ(4, 0)), DesignHighPass(20, 1000, ButterworthQ(4, 1)),
-        DesignLowPass(450, 1000, ButterworthQ(4, 0)), DesignLowPass(450, 1000, ButterworthQ(4, 1))};
-    for (Biquad& s : sections) {
-      for (double& v : y) v = s.Process(v);
-    }
+    dsp::SosCascade band = dsp::DesignButterworthHighPass(4, 20, 1000);
+    band.Append(dsp::DesignButterworthLowPass(4, 450, 1000));
+    for (double& v : y) v = band.Process(v);
     std::reverse(y.begin(), y.end());
   }
   return y;

@@ -1,35 +1,33 @@
-// The servo peer and the plant allocate nothing per packet or per step: global operator new is
-// replaced to count, and a bus cycle's worth of traffic (frames cut from bytes, Sync Write,
-// Sync Read, Fast Sync Read, a Read, a bad-CRC frame) plus the firmware and plant steps run a
-// thousand times inside the counted region. Its own binary, so the replacement touches no other
-// test.
+// The servo peer and the plant allocate nothing per packet or per step: tentacle::alloc_counter
+// replaces global operator new to count, and a bus cycle's worth of traffic (frames cut from
+// bytes, Sync Write, Sync Read, Fast Sync Read, a Read, a bad-CRC frame) plus the firmware and
+// plant steps run a thousand times inside the counted region. Its own binary, so the replacement
+// touches no other test.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include <array>
+#include <string>
 
+#include "alloc_counter.h"
 #include "tentacle/dynamixel/control_table.h"
 #include "tentacle/dynamixel/protocol.h"
 #include "tentacle/dynamixel_sim/endpoint.h"
 #include "tentacle/plant/plant.h"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-
 namespace tentacle::dynamixel_sim {
 namespace {
 
 namespace xm = dynamixel::xm430;
+
+TEST(CountingAllocator, SeesAnAllocation) {
+  // The counter works, so the zero below means something.
+  const tentacle::testing::AllocationCounter counter;
+  auto* text = new std::string(std::to_string(tentacle::testing::AllocationCount()) +
+                               " allocations so far, and counting");
+  const std::size_t allocations = counter.count();
+  delete text;
+  EXPECT_GE(allocations, 1u);
+}
 
 TEST(NoAllocation, PacketsAndStepsAllocateNothing) {
   std::array<Servo, 2> servos{Servo({1}), Servo({2})};
@@ -59,7 +57,7 @@ TEST(NoAllocation, PacketsAndStepsAllocateNothing) {
 
   std::size_t replies = 0;
   std::int64_t now_ns = 0;
-  const long before = g_allocations.load();
+  const tentacle::testing::AllocationCounter counter;
   for (int i = 0; i < 1000; ++i) {
     for (const auto* buffer : {&sync_write, &sync_read, &fast_read, &read, &bad}) {
       reader.Feed(buffer->data(), buffer->size);
@@ -75,8 +73,8 @@ TEST(NoAllocation, PacketsAndStepsAllocateNothing) {
     for (int k = 0; k < 2; ++k)
       servos[k].Tick(plant.motor(k), plant.supply_voltage_v(), 1e-3, now_ns);
   }
-  const long allocations = g_allocations.load() - before;
-  EXPECT_EQ(allocations, 0);
+  const std::size_t allocations = counter.count();
+  EXPECT_EQ(allocations, 0u);
   EXPECT_EQ(replies, 1000u * (2 + 1 + 1 + 1));
   EXPECT_GT(plant.motor(0).position_rad, 0.5);
 }

@@ -16,35 +16,9 @@ constexpr double kFreeRunTimeConstant_s = 0.005;
 double Rad(double deg) { return deg * kPi / 180.0; }
 double Deg(double rad) { return rad * 180.0 / kPi; }
 
-std::uint64_t SplitMix64(std::uint64_t& x) {
-  std::uint64_t z = (x += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
-std::uint64_t Rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-
 }  // namespace
 
-Random::Random(std::uint64_t seed) {
-  std::uint64_t x = seed;
-  for (auto& word : s_) word = SplitMix64(x);
-}
-
-std::uint64_t Random::Next() {
-  const std::uint64_t result = Rotl(s_[1] * 5, 7) * 9;
-  const std::uint64_t t = s_[1] << 17;
-  s_[2] ^= s_[0];
-  s_[3] ^= s_[1];
-  s_[1] ^= s_[2];
-  s_[0] ^= s_[3];
-  s_[2] ^= t;
-  s_[3] = Rotl(s_[3], 45);
-  return result;
-}
-
-double Random::Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
+Random::Random(std::uint64_t seed) : generator_(seed) {}
 
 double Random::Gaussian() {
   if (has_spare_) {

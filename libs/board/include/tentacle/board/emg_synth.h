@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "tentacle/board/biquad.h"
 #include "tentacle/board/random.h"
+#include "tentacle/dsp/sos_cascade.h"
 
 namespace tentacle::board {
 
@@ -111,7 +111,7 @@ class EmgSynth {
     double activation = 0.0;
     double fatigue_gain = 1.0;
     double fluctuation = 0.0;  // unit-variance low-passed noise
-    std::array<Biquad, 6> emg_filter;
+    dsp::SosCascade emg_filter;
     Rng emg_rng, noise_rng, artefact_rng, fluctuation_rng;
     std::array<Artefact, kMaxArtefacts> artefacts;
     Channel(std::uint64_t seed, int index);

@@ -12,6 +12,8 @@
 #include <array>
 #include <cstdint>
 
+#include "tentacle/random/xoshiro256.h"
+
 namespace tentacle::plant {
 
 /// One XM430-W210-R at its output shaft (after the 212.6:1 gear), from the e-manual's
@@ -119,17 +121,17 @@ double ObjectTorqueNm(const ObjectParams& object, const TentacleParams& tentacle
 /// Output torque constant, N m / A (3.0 N m / 2.3 A = 1.30 at 12 V).
 double TorqueConstantNmPerA(const MotorParams& motor);
 
-/// Small deterministic generator (xoshiro256** seeded by splitmix64) with Gaussian samples, so a
-/// seed gives the same trace with any standard library.
+/// Small deterministic generator (random::Xoshiro256: xoshiro256** seeded by splitmix64) with
+/// Gaussian samples, so a seed gives the same trace with any standard library.
 class Random {
  public:
   explicit Random(std::uint64_t seed);
-  std::uint64_t Next();
-  double Uniform();   ///< [0, 1)
-  double Gaussian();  ///< standard normal (Box-Muller)
+  std::uint64_t Next() { return generator_.Next(); }
+  double Uniform() { return generator_.Uniform(); }  ///< [0, 1)
+  double Gaussian();                                 ///< standard normal (Box-Muller)
 
  private:
-  std::array<std::uint64_t, 4> s_{};
+  random::Xoshiro256 generator_;
   bool has_spare_ = false;
   double spare_ = 0.0;
 };
