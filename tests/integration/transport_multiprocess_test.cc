@@ -116,9 +116,13 @@ TEST(TransportMultiprocess, PauseCountsMissesAndKillShowsGone) {
   const std::uint64_t control_pub = Missed(after_control, "demo-source", "writer") -
                                     Missed(before_control, "demo-source", "writer");
 
+  const auto stop_at = std::chrono::steady_clock::now();
   ASSERT_TRUE(publisher.Signal(SIGSTOP));
   std::this_thread::sleep_for(milliseconds(100));
   ASSERT_TRUE(publisher.Signal(SIGCONT));
+  // The pause as this process saw it (the sleep can overrun on a loaded machine).
+  const double pause_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - stop_at).count();
   json after_pause = SettledSnapshot(monitor);
   const std::uint64_t pause_sub =
       Missed(after_pause, "demo-relay", "reader") - Missed(after_control, "demo-relay", "reader");
@@ -132,10 +136,15 @@ TEST(TransportMultiprocess, PauseCountsMissesAndKillShowsGone) {
               static_cast<unsigned long long>(pause_pub));
   // 100 ms under a 2 ms deadline: 50 periods (the pause is at least 100 ms, so at least 45 after
   // rounding of the gap edges), plus what the machine's own jitter causes in such a window.
+  // The upper bound allows for the pause overrunning and for resuming (the stopped process is
+  // scheduled again only when a core is free).
+  const auto expected = static_cast<std::uint64_t>(pause_ms / 2.0);
+  std::printf("pause seen by the test: %.1f ms, i.e. %llu periods of 2 ms\n", pause_ms,
+              static_cast<unsigned long long>(expected));
   EXPECT_GE(pause_sub, 45u);
-  EXPECT_LE(pause_sub, 60u + 2 * control_sub);
+  EXPECT_LE(pause_sub, expected + 20u + 2 * control_sub);
   EXPECT_GE(pause_pub, 45u);
-  EXPECT_LE(pause_pub, 60u + 2 * control_pub);
+  EXPECT_LE(pause_pub, expected + 20u + 2 * control_pub);
   // The monitor's JSON carries the figures the processes measured: the same object checked.
   EXPECT_EQ((*FindProcess(after_pause, "demo-source"))["state"], "alive");
 
