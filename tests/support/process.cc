@@ -91,6 +91,10 @@ std::optional<int> ChildProcess::Wait(std::chrono::milliseconds timeout) {
     pid_t r = waitpid(pid_, &status, WNOHANG);
     if (r == pid_) {
       status_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      // The process is gone, but its last output may still be in the pipe: let the reader reach
+      // the end of it, so AllLines() after Wait() has everything the process printed.
+      std::unique_lock<std::mutex> lock(mutex_);
+      cv_.wait_for(lock, std::chrono::seconds(2), [&] { return eof_; });
       return status_;
     }
     if (std::chrono::steady_clock::now() >= end) return std::nullopt;
