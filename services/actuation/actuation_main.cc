@@ -69,7 +69,7 @@ class ActuationService {
  public:
   ActuationService(tentacle::app::App& app, const tentacle::config::ActuationServiceConfig& config,
                    transport::Node& node)
-      : app_(app), config_(config), node_(node), gate_(MakeGate(config, node)),
+      : app_(app), config_(config), node_(node), gate_(MakeGate(config)),
         bus_metric_(node.Metric("emg_to_bus")), cycle_metric_(node.Metric("bus_cycle")) {
     state_writer_ = node_.CreateWriter<msg::MotorState>(transport::topic::kMotorState);
     command_reader_ = node_.CreateReader<msg::VelocityCommand>(
@@ -124,12 +124,10 @@ class ActuationService {
   }
 
  private:
-  static GateConfig MakeGate(const tentacle::config::ActuationServiceConfig& c,
-                             transport::Node& node) {
+  static GateConfig MakeGate(const tentacle::config::ActuationServiceConfig& c) {
     GateConfig g;
-    const double topic_deadline_s = transport::QosFor(transport::topic::kVelocityCommand).deadline_ms /
-                                    1000.0;
-    (void)node;
+    const double topic_deadline_s =
+        transport::QosFor(transport::topic::kVelocityCommand).deadline_ms / 1000.0;
     g.command_timeout_s = c.command_timeout_ms() > 0 ? c.command_timeout_ms() / 1000.0
                                                      : topic_deadline_s;
     g.max_coil_deg = c.max_coil_deg();

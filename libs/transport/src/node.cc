@@ -311,8 +311,7 @@ class InstanceDeadlines {
   void OnSample(const InstanceHandle_t& handle, std::int64_t now_ns) {
     Slot* slot = Find(handle);
     if (slot == nullptr) return;
-    std::uint64_t missed = slot->counter.OnSample(now_ns);
-    (void)missed;
+    slot->counter.OnSample(now_ns);
   }
   void Disarm(const InstanceHandle_t& handle, std::int64_t now_ns) {
     for (auto& slot : slots_) {
