@@ -9,8 +9,9 @@
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
-    <!-- Relax the raw EMG deadline from 2 ms to 4 ms, e.g. for a board that sends 2 samples per
-         frame at 500 frames/s. Writer and reader must agree (reader deadline >= writer's). -->
+    <!-- Tighten the raw EMG deadline from the table's 10 ms to 4 ms, e.g. on a rig computer with a
+         PREEMPT_RT kernel where tentacle-bench-wakeup shows the board's loop never late by more
+         than 2 ms. Writer and reader must agree (reader deadline >= writer's). -->
     <data_writer profile_name="tentacle/emg/raw">
       <qos>
         <deadline><period><sec>0</sec><nanosec>4000000</nanosec></period></deadline>
@@ -22,7 +23,7 @@
         </liveliness>
       </qos>
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
       </topic>
     </data_writer>
     <data_reader profile_name="tentacle/emg/raw">
@@ -36,7 +37,7 @@
         </liveliness>
       </qos>
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
       </topic>
     </data_reader>
   </profiles>

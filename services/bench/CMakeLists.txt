@@ -2,3 +2,7 @@
 # library and through the bare Fast DDS API with identical QoS (see bench_transport.cc).
 tentacle_cc_binary(NAME tentacle-bench-transport SRCS bench_transport.cc
   DEPS tentacle::app nlohmann_json::nlohmann_json fastrtps)
+# tentacle-bench-wakeup: how late a periodic thread wakes on this machine (the floor under the
+# deadlines of streams published from such loops; docs/transport.md).
+tentacle_cc_binary(NAME tentacle-bench-wakeup SRCS bench_wakeup.cc
+  DEPS tentacle::app nlohmann_json::nlohmann_json)

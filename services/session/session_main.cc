@@ -67,22 +67,6 @@ struct Recorder {
   std::string calibration_reason;
 };
 
-std::uint64_t SumMisses(const std::map<std::string, tentacle::telemetry::ProcessHealth>& h) {
-  std::uint64_t total = 0;
-  for (const auto& [name, p] : h) {
-    for (const auto& e : p.endpoints) total += e.deadline_missed_total;
-  }
-  return total;
-}
-
-std::uint64_t SumLost(const std::map<std::string, tentacle::telemetry::ProcessHealth>& h) {
-  std::uint64_t total = 0;
-  for (const auto& [name, p] : h) {
-    for (const auto& e : p.endpoints) total += e.samples_lost_total;
-  }
-  return total;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -150,8 +134,10 @@ int main(int argc, char** argv) {
           std::lock_guard<std::mutex> lock(rec.mutex);
           if (motor_log != nullptr && m.bus_time_ns() != 0) {
             std::fprintf(motor_log, "%.6f,%.2f,%.4f,%.2f\n",
-                         static_cast<double>(m.bus_time_ns() - t0_ns) / 1e9, m.current_ma(),
-                         m.goal_velocity_rad_s(), m.rotation_deg());
+                         static_cast<double>(m.bus_time_ns() - t0_ns) / 1e9,
+                         static_cast<double>(m.current_ma()),
+                         static_cast<double>(m.goal_velocity_rad_s()),
+                         static_cast<double>(m.rotation_deg()));
           }
           if (rec.pending_onset_origin_ns != 0 && m.goal_velocity_rad_s() != 0.0F &&
               m.goal_write_time_ns() >= rec.pending_onset_origin_ns) {
@@ -166,7 +152,8 @@ int main(int argc, char** argv) {
           }
           rec.max_rotation_deg = std::max(rec.max_rotation_deg, static_cast<double>(m.rotation_deg()));
           if (rec.object_present && rec.contact_time_ns == 0 &&
-              m.rotation_deg() >= rec.contact_motor_deg && m.goal_velocity_rad_s() > 0) {
+              static_cast<double>(m.rotation_deg()) >= rec.contact_motor_deg &&
+              m.goal_velocity_rad_s() > 0) {
             rec.contact_time_ns = m.bus_time_ns();
           }
         });
@@ -303,19 +290,29 @@ int main(int argc, char** argv) {
     summary["max_rotation_deg"] = rec.max_rotation_deg;
     summary["zones_visited"] = std::vector<int>(rec.zones.begin(), rec.zones.end());
     summary["max_active_tactors"] = rec.max_active_tactors;
-    summary["deadline_misses_steady_state"] = SumMisses(rec.health_now) - SumMisses(rec.health_start);
-    summary["samples_lost"] = SumLost(rec.health_now);
-    // Where the misses and losses happened, for whoever has to chase them.
+    // Misses and losses in steady state (from after calibration to the end), per endpoint, so
+    // whoever has to chase them knows where; losses while the rig was still starting (a reader
+    // joining a stream mid-flight on a machine busy starting a dozen processes) are reported
+    // apart. A process restarted in the window counts from its restart.
+    std::uint64_t missed_steady = 0, lost_steady = 0, lost_total = 0;
     nlohmann::json by_endpoint = nlohmann::json::array();
     for (const auto& [name, p] : rec.health_now) {
       for (const auto& e : p.endpoints) {
-        std::uint64_t before = 0;
-        if (auto it = rec.health_start.find(name); it != rec.health_start.end()) {
+        std::uint64_t missed_before = 0, lost_before = 0;
+        if (auto it = rec.health_start.find(name);
+            it != rec.health_start.end() && it->second.pid == p.pid) {
           for (const auto& b : it->second.endpoints) {
-            if (b.topic == e.topic && b.role == e.role) before = b.deadline_missed_total;
+            if (b.topic == e.topic && b.role == e.role) {
+              missed_before = b.deadline_missed_total;
+              lost_before = b.samples_lost_total;
+            }
           }
         }
-        const std::uint64_t missed = e.deadline_missed_total - before;
+        const std::uint64_t missed = e.deadline_missed_total - std::min(missed_before, e.deadline_missed_total);
+        const std::uint64_t lost = e.samples_lost_total - std::min(lost_before, e.samples_lost_total);
+        missed_steady += missed;
+        lost_steady += lost;
+        lost_total += e.samples_lost_total;
         if (missed == 0 && e.samples_lost_total == 0) continue;
         by_endpoint.push_back({{"process", name},
                                {"topic", e.topic},
@@ -323,9 +320,13 @@ int main(int argc, char** argv) {
                                             ? "writer"
                                             : "reader"},
                                {"deadline_misses_steady_state", missed},
-                               {"samples_lost", e.samples_lost_total}});
+                               {"samples_lost_steady_state", lost},
+                               {"samples_lost_total", e.samples_lost_total}});
       }
     }
+    summary["deadline_misses_steady_state"] = missed_steady;
+    summary["samples_lost"] = lost_steady;
+    summary["samples_lost_including_startup"] = lost_total;
     summary["misses_by_endpoint"] = by_endpoint;
     // EMG sample acquired -> goal velocity on the bus, over every bus write during motion.
     summary["emg_to_bus_latency_ms"] = {{"p50", Percentile(rec.emg_to_bus_ms, 0.5)},

@@ -5,6 +5,7 @@
 //               detected within 100 ms, every zone visited with the tactors cumulative, the
 //               stop at maximum coiling, EMG-to-bus latency p99 in milliseconds.
 //   free coil:  a noisy user coiling to the stop with no object: no contact reported.
+//   both:       no deadline missed and no sample lost in steady state.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -63,6 +64,9 @@ TEST(SimRig, GraspOfThePapersCylinder) {
   EXPECT_EQ(s["response_latency_ms"]["trials"], 2);
   EXPECT_LT(s["response_latency_ms"]["max"].get<double>(), 20.0);
   EXPECT_LT(s["emg_to_bus_latency_ms"]["p99"].get<double>(), 10.0);
+  // Steady state (after calibration): every stream met its deadline, nothing was lost.
+  EXPECT_EQ(s["deadline_misses_steady_state"], 0) << s["misses_by_endpoint"].dump();
+  EXPECT_EQ(s["samples_lost"], 0) << s["misses_by_endpoint"].dump();
 }
 
 TEST(SimRig, NoisyFreeCoilReportsNoContact) {
@@ -74,6 +78,8 @@ TEST(SimRig, NoisyFreeCoilReportsNoContact) {
   EXPECT_EQ(s["false_contacts"], 0);
   EXPECT_GE(s["max_rotation_deg"].get<double>(), 590.0);
   EXPECT_LE(s["max_rotation_deg"].get<double>(), 612.0);
+  EXPECT_EQ(s["deadline_misses_steady_state"], 0) << s["misses_by_endpoint"].dump();
+  EXPECT_EQ(s["samples_lost"], 0) << s["misses_by_endpoint"].dump();
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
-// Multi-process transport test on loopback (domain 62): a 1 kHz publisher under a 2 ms deadline,
-// a subscriber and the monitor, each its own process. Pausing the publisher for 100 ms
+// Multi-process transport test on loopback (domain 62): a 1 kHz publisher under a 2 ms deadline
+// (set by an XML override, data/qos-emg-raw-2ms.xml), a subscriber and the monitor, each its own
+// process. Pausing the publisher for 100 ms
 // (SIGSTOP) must show up as about 50 missed deadlines on both sides and in the monitor's JSON;
 // killing it (SIGKILL) must show it gone in the monitor within one second.
 #include <gtest/gtest.h>
@@ -88,7 +89,10 @@ json SettledSnapshot(Monitor& monitor) {
 }
 
 TEST(TransportMultiprocess, PauseCountsMissesAndKillShowsGone) {
-  const std::vector<std::string> common = {"--domain", kDomain, "--log-level", "warn"};
+  const std::string profiles =
+      std::string(TENTACLE_SOURCE_DIR) + "/tests/integration/data/qos-emg-raw-2ms.xml";
+  const std::vector<std::string> common = {"--domain", kDomain, "--log-level", "warn",
+                                           "--qos-profiles", profiles};
   Monitor monitor;
   std::vector<std::string> sub_args = common;
   ChildProcess subscriber(BinPath("tentacle-demo-relay"), sub_args);
@@ -107,6 +111,15 @@ TEST(TransportMultiprocess, PauseCountsMissesAndKillShowsGone) {
       milliseconds(20000));
   ASSERT_TRUE(flowing.has_value()) << "no 1 kHz flow seen by the monitor; last snapshot: "
                                     << monitor.Latest().value_or(json()).dump();
+  // The override reached both processes.
+  EXPECT_DOUBLE_EQ(
+      (*FindEndpoint(*flowing, "demo-source", "tentacle/emg/raw", "writer"))["deadline_ms"]
+          .get<double>(),
+      2.0);
+  EXPECT_DOUBLE_EQ(
+      (*FindEndpoint(*flowing, "demo-relay", "tentacle/emg/raw", "reader"))["deadline_ms"]
+          .get<double>(),
+      2.0);
 
   // A control window as long as the pause window, to know the steady-state misses here.
   json before_control = SettledSnapshot(monitor);

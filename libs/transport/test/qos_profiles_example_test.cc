@@ -19,7 +19,7 @@ TEST(QosProfilesExample, OverridesRawEmgDeadline) {
       node.CreateReader<msg::EmgFrame>(topic::kEmgRaw, [](const msg::EmgFrame&, const ReceiveInfo&) {});
   EXPECT_DOUBLE_EQ(writer->qos().deadline_ms, 4.0);
   EXPECT_DOUBLE_EQ(reader->qos().deadline_ms, 4.0);
-  EXPECT_EQ(writer->qos().history_depth, 32);
+  EXPECT_EQ(writer->qos().history_depth, 100);
   EXPECT_EQ(writer->qos().liveliness, Liveliness::kManualByTopic);
   EXPECT_DOUBLE_EQ(writer->qos().lease_ms, 200.0);
   EXPECT_TRUE(reader->WaitForMatched(1, std::chrono::seconds(10)));

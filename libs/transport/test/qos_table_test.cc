@@ -28,9 +28,19 @@ TEST(QosTable, StreamsHaveDeadlinesAndManualLiveliness) {
     EXPECT_EQ(qos.liveliness, Liveliness::kManualByTopic) << name;
     if (name == topic::kHealth) continue;  // liveliness asserted at 10 Hz, checked below
     EXPECT_GT(qos.lease_ms, qos.deadline_ms) << name;
-    // Deadline within a few periods: a stall is seen within two periods or so.
-    if (name != topic::kVelocityCommand) {
+    // No deadline below what a general-purpose machine keeps (a 1 kHz loop wakes up to 4-6 ms
+    // late, docs/transport.md), and a stall of any stream the loop depends on is seen within
+    // actuation's 20 ms safety window; slow streams within five periods.
+    EXPECT_GE(qos.deadline_ms, 10.0) << name;
+    if (qos.nominal_rate_hz >= 500) {
+      EXPECT_LE(qos.deadline_ms, 20.0) << name;
+    } else {
       EXPECT_LE(qos.deadline_ms, 5.0 * 1000.0 / qos.nominal_rate_hz) << name;
+    }
+    // Fast streams buffer 100 ms, so a reader stalled that long loses nothing; the velocity
+    // command is acted on newest-first and keeps a short history on purpose.
+    if (qos.nominal_rate_hz >= 500 && name != topic::kVelocityCommand) {
+      EXPECT_GE(qos.history_depth, qos.nominal_rate_hz / 10.0) << name;
     }
   }
   // A dead process must be seen as gone within a second: the health lease is short and the
@@ -38,7 +48,7 @@ TEST(QosTable, StreamsHaveDeadlinesAndManualLiveliness) {
   TopicQos health = QosFor(topic::kHealth);
   EXPECT_LE(health.lease_ms, 1000.0);
   EXPECT_GE(health.liveliness_assert_hz * health.lease_ms / 1000.0, 3.0);
-  EXPECT_DOUBLE_EQ(QosFor(topic::kEmgRaw).deadline_ms, 2.0);
+  EXPECT_DOUBLE_EQ(QosFor(topic::kEmgRaw).deadline_ms, 10.0);
   EXPECT_DOUBLE_EQ(QosFor(topic::kVelocityCommand).deadline_ms, 20.0);
 }
 
@@ -91,7 +101,7 @@ TEST(QosConvert, RoundTripsThroughFastDdsQos) {
   }
   auto raw = ToWriterQos(QosFor(topic::kEmgRaw));
   EXPECT_EQ(raw.deadline().period.seconds, 0);
-  EXPECT_EQ(raw.deadline().period.nanosec, 2'000'000u);
+  EXPECT_EQ(raw.deadline().period.nanosec, 10'000'000u);
   EXPECT_EQ(raw.liveliness().kind, eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS);
 }
 
