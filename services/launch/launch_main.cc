@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <iostream>
 #include <mutex>
+#include <stdexcept>
+#include <string>
 
 #include <spdlog/spdlog.h>
 
@@ -25,6 +27,7 @@ int main(int argc, char** argv) {
   std::string run_dir;
   std::string summary_json;
   bool list = false;
+  std::string start_at_ns;
   app.flags().AllowPositional("MANIFEST", "launch manifest (Protobuf text, deploy/<rig>/)",
                               &positional);
   app.flags().AddString("host", "start only the services of this host (default: all)", &host);
@@ -33,6 +36,10 @@ int main(int argc, char** argv) {
   app.flags().AddString("summary-json", "where the session writes its JSON summary (${SUMMARY_JSON})",
                         &summary_json);
   app.flags().AddBool("list", "print the services that would start, then exit", &list);
+  app.flags().AddString("start-at-ns",
+                        "${START_NS}, the session's time zero, as CLOCK_REALTIME ns (default: now "
+                        "+ the manifest's start_delay_s); give every host of a rig the same one",
+                        &start_at_ns);
   if (auto code = app.Parse(argc, argv)) return *code;
   if (positional.size() != 1) {
     std::fprintf(stderr, "tentacle-launch: give exactly one MANIFEST (see --help)\n");
@@ -63,7 +70,21 @@ int main(int argc, char** argv) {
     const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                             std::chrono::system_clock::now().time_since_epoch())
                             .count();
-    const auto start_ns = now_ns + static_cast<std::int64_t>(manifest.start_delay_s() * 1e9);
+    std::int64_t start_ns = now_ns + static_cast<std::int64_t>(manifest.start_delay_s() * 1e9);
+    if (!start_at_ns.empty()) {
+      std::size_t used = 0;
+      long long parsed = -1;
+      try {
+        parsed = std::stoll(start_at_ns, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != start_at_ns.size() || parsed <= 0) {
+        spdlog::error("--start-at-ns: '{}' is not a positive integer of nanoseconds", start_at_ns);
+        return 2;
+      }
+      start_ns = parsed;
+    }
     tentacle::launch::Variables variables{
         {"START_NS", std::to_string(start_ns)},
         {"DOMAIN", domain},

@@ -84,7 +84,8 @@ int main(int argc, char** argv) {
   app.flags().AddString("wait-for", "comma list of processes that must be alive first", &wait_for);
   app.flags().AddDouble("timeout-s", "give up after this long", &timeout_s);
   app.flags().AddString("motor-csv",
-                        "also record the coiling servo as CSV (t_s,current_ma,velocity,rotation_deg; "
+                        "also record the coiling servo as CSV (t_s,current_ma,velocity,rotation_deg,"
+                        "stop_reason; "
                         "tentacle-detect reads it)",
                         &motor_csv);
   if (auto code = app.Parse(argc, argv)) return *code;
@@ -113,7 +114,7 @@ int main(int argc, char** argv) {
       spdlog::error("--motor-csv: cannot write {}", motor_csv);
       return 2;
     }
-    std::fprintf(motor_log, "t_s,current_ma,velocity,rotation_deg\n");
+    std::fprintf(motor_log, "t_s,current_ma,velocity,rotation_deg,stop_reason\n");
   }
   rec.object_present = scenario.object().present();
   rec.contact_motor_deg = scenario.object().contact_motor_deg();
@@ -133,11 +134,11 @@ int main(int argc, char** argv) {
           if (m.motor_id() != 1) return;
           std::lock_guard<std::mutex> lock(rec.mutex);
           if (motor_log != nullptr && m.bus_time_ns() != 0) {
-            std::fprintf(motor_log, "%.6f,%.2f,%.4f,%.2f\n",
+            std::fprintf(motor_log, "%.6f,%.2f,%.4f,%.2f,%d\n",
                          static_cast<double>(m.bus_time_ns() - t0_ns) / 1e9,
                          static_cast<double>(m.current_ma()),
                          static_cast<double>(m.goal_velocity_rad_s()),
-                         static_cast<double>(m.rotation_deg()));
+                         static_cast<double>(m.rotation_deg()), static_cast<int>(m.stop_reason()));
           }
           if (rec.pending_onset_origin_ns != 0 && m.goal_velocity_rad_s() != 0.0F &&
               m.goal_write_time_ns() >= rec.pending_onset_origin_ns) {

@@ -26,3 +26,12 @@ add_dependencies(manifests_test tentacle-launch tentacle-session tentacle-sensin
   tentacle-control tentacle-actuation tentacle-detection tentacle-haptics tentacle-monitor
   tentacle-sim-emg tentacle-sim-dynamixel tentacle-sim-band tentacle-demo-source
   tentacle-demo-relay)
+
+# Three hosts in three network namespaces (needs root; skipped with the reason otherwise).
+tentacle_cc_test(NAME three_host_netns_test SRCS three_host_netns_test.cc
+  DEPS tentacle::test_support nlohmann_json::nlohmann_json LABELS multiprocess TIMEOUT 200
+  RUN_SERIAL)
+set_tests_properties(three_host_netns_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+add_dependencies(three_host_netns_test tentacle-launch tentacle-sim-emg tentacle-sim-dynamixel
+  tentacle-sim-band tentacle-sensing tentacle-control tentacle-actuation tentacle-detection
+  tentacle-haptics tentacle-monitor tentacle-session)

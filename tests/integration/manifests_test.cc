@@ -36,5 +36,24 @@ TEST(Manifests, ThreeHostSplitsTheServices) {
   EXPECT_EQ(List("transport-demo/manifest.txtpb", "").size(), 3u);
 }
 
+TEST(Manifests, ThreeHostSimulatedKeepsEachDeviceWithItsDriver) {
+  auto joined = [](const std::vector<std::string>& lines) {
+    std::string all;
+    for (const auto& l : lines) all += l + "\n";
+    return all;
+  };
+  const std::string board = joined(List("three-host/sim-manifest.txtpb", "board"));
+  const std::string band = joined(List("three-host/sim-manifest.txtpb", "band"));
+  const std::string desktop = joined(List("three-host/sim-manifest.txtpb", "desktop"));
+  for (const char* name : {"sim-emg:", "sensing:"}) EXPECT_NE(board.find(name), std::string::npos);
+  for (const char* name : {"sim-band:", "haptics:"}) EXPECT_NE(band.find(name), std::string::npos);
+  for (const char* name : {"sim-dxl:", "actuation:", "control:", "detection:", "monitor:",
+                           "session:"}) {
+    EXPECT_NE(desktop.find(name), std::string::npos) << name;
+  }
+  EXPECT_EQ(List("three-host/sim-manifest.txtpb", "").size(), 10u);
+  EXPECT_EQ((board + band + desktop).find("${"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace tentacle::testing

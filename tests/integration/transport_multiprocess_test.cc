@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "monitor_stream.h"
 #include "process.h"
 
 namespace tentacle::testing {
@@ -21,59 +22,6 @@ using std::chrono::milliseconds;
 
 constexpr const char* kDomain = "62";
 
-const json* FindEndpoint(const json& snapshot, const std::string& process,
-                         const std::string& topic, const std::string& role) {
-  for (const auto& p : snapshot["processes"]) {
-    if (p["process"] != process) continue;
-    for (const auto& e : p["endpoints"]) {
-      if (e["topic"] == topic && e["role"] == role) return &e;
-    }
-  }
-  return nullptr;
-}
-
-const json* FindProcess(const json& snapshot, const std::string& process) {
-  for (const auto& p : snapshot["processes"]) {
-    if (p["process"] == process) return &p;
-  }
-  return nullptr;
-}
-
-class Monitor {
- public:
-  Monitor()
-      : process_(BinPath("tentacle-monitor"),
-                 {"--domain", kDomain, "--json", "--interval-ms", "50", "--log-level", "warn"}) {}
-
-  /// The newest snapshot printed so far (older pending ones are skipped).
-  std::optional<json> Latest() {
-    auto line = process_.DrainToLatest();
-    if (!line) line = process_.NextLine(milliseconds(2000));
-    if (!line) return std::nullopt;
-    json snapshot = json::parse(*line, nullptr, false);
-    if (snapshot.is_discarded()) return std::nullopt;
-    return snapshot;
-  }
-
-  /// The next snapshot for which `predicate` holds, within `timeout`.
-  std::optional<json> WaitFor(const std::function<bool(const json&)>& predicate,
-                              milliseconds timeout) {
-    std::optional<json> found;
-    process_.WaitForLine(
-        [&](const std::string& line) {
-          json snapshot = json::parse(line, nullptr, false);
-          if (snapshot.is_discarded() || !predicate(snapshot)) return false;
-          found = std::move(snapshot);
-          return true;
-        },
-        timeout);
-    return found;
-  }
-
- private:
-  ChildProcess process_;
-};
-
 std::uint64_t Missed(const json& snapshot, const std::string& process, const std::string& role) {
   const json* e = FindEndpoint(snapshot, process, "tentacle/emg/raw", role);
   return e == nullptr ? 0 : (*e)["deadline_missed_total"].get<std::uint64_t>();
@@ -81,7 +29,7 @@ std::uint64_t Missed(const json& snapshot, const std::string& process, const std
 
 // Health reports come once per second: two periods later, the newest snapshot carries figures
 // of everything that happened before the wait.
-json SettledSnapshot(Monitor& monitor) {
+json SettledSnapshot(MonitorStream& monitor) {
   std::this_thread::sleep_for(milliseconds(2200));
   auto snapshot = monitor.Latest();
   EXPECT_TRUE(snapshot.has_value());
@@ -93,7 +41,7 @@ TEST(TransportMultiprocess, PauseCountsMissesAndKillShowsGone) {
       std::string(TENTACLE_SOURCE_DIR) + "/tests/integration/data/qos-emg-raw-2ms.xml";
   const std::vector<std::string> common = {"--domain", kDomain, "--log-level", "warn",
                                            "--qos-profiles", profiles};
-  Monitor monitor;
+  MonitorStream monitor(kDomain);
   std::vector<std::string> sub_args = common;
   ChildProcess subscriber(BinPath("tentacle-demo-relay"), sub_args);
   std::vector<std::string> pub_args = common;

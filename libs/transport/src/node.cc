@@ -264,6 +264,12 @@ struct Node::Impl {
   std::vector<detail::WriterCore*> writers;
   std::vector<detail::ReaderCore*> readers;
   std::int64_t last_report_mono_ns = 0;
+  // Fast DDS data sharing (samples handed over in shared memory, bypassing every transport) is
+  // kept only with the same-host transports (local, shm). With udp or loopback, or when an XML
+  // participant profile chooses the transports (the multi-host rigs), the data takes the
+  // transport that was chosen: a cut network link then cuts the data too, as it would between
+  // real hosts, instead of two processes of one machine still trading samples in /dev/shm.
+  bool data_sharing = true;
 
   ~Impl() {
     if (participant != nullptr) {
@@ -405,6 +411,7 @@ class DdsWriterCore final : public WriterCore, public dds::DataWriterListener {
         ReturnCode_t::RETCODE_OK) {
       qos_ = FromWriterQos(topic_name, wqos, qos_);  // an XML profile named after the topic
     }
+    if (!impl_->data_sharing) wqos.data_sharing().off();
     {
       std::lock_guard<std::mutex> lock(impl_->entities_mutex);
       type_ = impl_->types.at(type_name);
@@ -538,6 +545,7 @@ class DdsReaderCore final : public ReaderCore, public dds::DataReaderListener {
         ReturnCode_t::RETCODE_OK) {
       qos_ = FromReaderQos(topic_name, rqos, qos_);
     }
+    if (!impl_->data_sharing) rqos.data_sharing().off();
     deadlines_.set_period_ns(static_cast<std::int64_t>(qos_.deadline_ms * 1e6));
     sample_ = ops_.create();
     rate_.Start(MonotonicNs());
@@ -768,14 +776,18 @@ Node::Node(NodeOptions options) : name_(std::move(options.name)) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos pqos = factory->get_default_participant_qos();
   // A participant profile named after the process, or "tentacle", takes the transport from XML.
+  bool transport_from_profile = true;
   if (factory->get_participant_qos_from_profile(name_, pqos) != ReturnCode_t::RETCODE_OK &&
       factory->get_participant_qos_from_profile("tentacle", pqos) != ReturnCode_t::RETCODE_OK) {
     pqos = factory->get_default_participant_qos();
     ApplyTransport(pqos, transport_);
+    transport_from_profile = false;
   }
   pqos.name(name_);
 
   impl_ = std::make_shared<Impl>();
+  impl_->data_sharing = !transport_from_profile && (transport_ == TransportKind::kLocal ||
+                                                    transport_ == TransportKind::kShm);
   impl_->participant = factory->create_participant(static_cast<dds::DomainId_t>(domain_id_), pqos);
   if (impl_->participant == nullptr) {
     throw TransportError("cannot create a participant on domain " + std::to_string(domain_id_) +
