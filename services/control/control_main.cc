@@ -4,6 +4,7 @@
 // goes to actuation with the envelope's origin time, so the chain latency is measured from the
 // EMG sample. Calibration requests (tentaclectl calibrate) run the rest and contraction phases on
 // the same envelope stream, store the profile and use it from then on.
+#include <algorithm>
 #include <cstdlib>
 #include <ctime>
 #include <mutex>
@@ -102,7 +103,9 @@ class ControlService {
   }
 
  private:
-  void LoadUser(const std::string& user) {
+  // Returns why some channel has no usable profile ("" when all have one).
+  std::string LoadUser(const std::string& user) {
+    std::string missing;
     for (std::size_t i = 0; i < channels_.size(); ++i) {
       try {
         auto profile = store_.Load(user, channels_[i]);
@@ -113,9 +116,14 @@ class ControlService {
         maps_[i] = calibration::ActivationMap();
         spdlog::warn("no usable profile of {} for channel {} ({}); calibrate first", user,
                      channels_[i], error.what());
+        if (missing.empty()) {
+          missing = "no usable profile of " + user + " for channel " +
+                    std::to_string(channels_[i]) + ": " + error.what();
+        }
       }
     }
     user_ = user;
+    return missing;
   }
 
   void OnRequest(const msg::CalibrationRequest& r) {
@@ -128,13 +136,16 @@ class ControlService {
         session.method = r.method() == msg::CALIBRATION_RVC ? calibration::Method::kRvc
                                                             : calibration::Method::kMvc;
         session.reference_activation =
-            session.method == calibration::Method::kRvc ? r.reference_activation() : 1.0;
+            session.method == calibration::Method::kRvc
+                ? static_cast<double>(r.reference_activation())
+                : 1.0;
         session.rest_duration_s = r.rest_duration_s();
         session.contraction_duration_s = r.contraction_duration_s();
         session.date = NowIso8601();
         try {
           calibrator_.Start(session);
           reason_.clear();
+          state_user_ = session.user;
           spdlog::info("calibration of {} (channel {}, {}) started: rest {} s, contraction {} s",
                        session.user, session.channel,
                        session.method == calibration::Method::kRvc ? "RVC" : "MVC",
@@ -154,7 +165,15 @@ class ControlService {
         spdlog::info("calibration cancelled; the previous profile stays in use");
         break;
       case msg::CALIBRATION_LOAD:
-        LoadUser(r.user().to_string());
+        if (calibrator_.phase() == calibration::Phase::kRest ||
+            calibrator_.phase() == calibration::Phase::kContraction) {
+          spdlog::info("calibration of {} cancelled: the profiles of {} are loaded instead",
+                       calibrator_.session().user, r.user().to_string());
+        }
+        // The answer is about the loaded user, not a calibration before it.
+        calibrator_.Cancel();
+        state_user_ = r.user().to_string();
+        reason_ = LoadUser(state_user_);
         break;
     }
     PublishStateLocked();
@@ -253,12 +272,14 @@ class ControlService {
     const auto& session = calibrator_.session();
     s.method(session.method == calibration::Method::kRvc ? msg::CALIBRATION_RVC
                                                          : msg::CALIBRATION_MVC);
-    s.user(session.user.empty() ? user_ : session.user);
+    s.user(state_user_.empty() ? user_ : state_user_);
     s.channel(static_cast<std::uint8_t>(session.channel));
     s.phase_remaining_s(static_cast<float>(calibrator_.phase_remaining_s()));
     s.rest_level(static_cast<float>(calibrator_.levels().rest_level));
     s.reference_level(static_cast<float>(calibrator_.levels().reference_level));
     s.reason(reason_.substr(0, 255));
+    s.ready(std::all_of(maps_.begin(), maps_.end(),
+                        [](const calibration::ActivationMap& m) { return m.calibrated(); }));
     state_writer_->Write(s);
   }
 
@@ -269,6 +290,7 @@ class ControlService {
   calibration::ProfileStore store_;
   std::vector<std::uint32_t> channels_;
   std::vector<calibration::ActivationMap> maps_;
+  std::string state_user_;  // whom the published state is about: last calibration or LOAD
   std::string user_;
   std::string reason_;
   bool rejected_now_ = false;

@@ -66,7 +66,9 @@ std::string FormatJson(const std::vector<tentacle::detection::Detection>& detect
                      {"mean", d.mean_ma_s},
                      {"std", d.std_ma_s},
                      {"filtered_ma", d.filtered_ma},
-                     {"motion_start_s", d.motion_start_s}});
+                     {"motion_start_s", d.motion_start_s},
+                     {"velocity_gain", d.velocity_gain},
+                     {"acceleration_gain", d.acceleration_gain}});
   }
   return array.dump(2) + "\n";
 }
@@ -86,7 +88,9 @@ int main(int argc, char** argv) {
   std::string log_level = "warn";
 
   tentacle::app::Flags flags;
-  flags.AddString("input", "motor log, CSV with t_s, current_ma[, velocity] ('-': stdin)", &input);
+  flags.AddString("input",
+                  "motor log, CSV with t_s, current_ma[, velocity[, present_velocity]] ('-': stdin)",
+                  &input);
   flags.AddString("output", "where the detections go ('-': stdout)", &output);
   flags.AddBool("json", "write a JSON array of objects instead of CSV", &json);
   flags.AddDouble("k", "threshold = mu + k sigma of the baseline slope", &config.k);
@@ -96,6 +100,10 @@ int main(int argc, char** argv) {
   flags.AddDouble("settle-s", "time after motion start before the baseline, s", &config.settle_s);
   flags.AddBool("robust", "median and 1.4826 MAD for the baseline instead of mean and std",
                 &config.robust);
+  flags.AddBool("compensate-motion",
+                "fit friction and inertia from the present velocity (or the velocity) over the "
+                "baseline and compare the residual slope (needs a velocity column)",
+                &config.motion_compensation);
   flags.AddDouble("cutoff-hz", "low-pass cutoff on the current, Hz", &config.cutoff_hz);
   flags.AddInt("median", "running median on the raw current, samples (odd; 1 = off)",
                &config.median_samples);
@@ -161,6 +169,10 @@ int main(int argc, char** argv) {
       return kExitBadFlags;
     }
     if (!log.has_velocity) {
+      if (config.motion_compensation) {
+        spdlog::error("{}: --compensate-motion needs a velocity column", source);
+        return kExitBadInput;
+      }
       spdlog::info("{}: no velocity column; the whole log is one motion", source);
     }
     detection::LogRunSummary summary;

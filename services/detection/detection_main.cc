@@ -30,6 +30,7 @@ detection::ContactDetectorConfig FromSettings(const tentacle::config::ContactDet
   if (s.has_k()) c.k = s.k();
   if (s.has_consecutive()) c.consecutive = s.consecutive();
   if (s.has_robust()) c.robust = s.robust();
+  if (s.has_motion_compensation()) c.motion_compensation = s.motion_compensation();
   if (s.has_motion_threshold_rad_s()) c.motion_threshold_rad_s = s.motion_threshold_rad_s();
   if (s.has_min_sigma_ma_s()) c.min_sigma_ma_s = s.min_sigma_ma_s();
   const std::string problem = detection::ValidateConfig(c);
@@ -66,7 +67,9 @@ class DetectionService {
     // is being confirmed, which must not end the motion.
     // The coiling servo's goal is positive while coiling (the actuation sign convention).
     const double goal = m.goal_velocity_rad_s();
-    auto hit = detector.Update(t_s, m.current_ma(), coil_only_ && goal < 0 ? 0.0 : goal);
+    // The present velocity models the current the motion itself needs (motion compensation).
+    auto hit = detector.Update(t_s, m.current_ma(), coil_only_ && goal < 0 ? 0.0 : goal,
+                               m.velocity_rad_s());
     if (detector.phase() != before) {
       spdlog::debug("servo {} at {:.0f} deg: {} -> {} (mu {:.0f}, sigma {:.0f}, threshold {:.0f} "
                     "mA/s; slope {:.0f} mA/s, current {:.0f} mA)",

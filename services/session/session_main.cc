@@ -65,6 +65,10 @@ struct Recorder {
   // Calibration.
   std::set<int> channels_accepted;
   std::string calibration_reason;
+  std::int64_t last_logged_bus_ns = 0;  // of the motor CSV
+  // A scenario without calibration phases uses the user's stored profiles (LOAD).
+  bool profile_ready = false;
+  std::string load_reason;
 };
 
 }  // namespace
@@ -84,8 +88,8 @@ int main(int argc, char** argv) {
   app.flags().AddString("wait-for", "comma list of processes that must be alive first", &wait_for);
   app.flags().AddDouble("timeout-s", "give up after this long", &timeout_s);
   app.flags().AddString("motor-csv",
-                        "also record the coiling servo as CSV (t_s,current_ma,velocity,rotation_deg,"
-                        "stop_reason; "
+                        "also record the coiling servo as CSV (t_s,current_ma,velocity [the goal],"
+                        "rotation_deg,stop_reason,present_velocity; "
                         "tentacle-detect reads it)",
                         &motor_csv);
   if (auto code = app.Parse(argc, argv)) return *code;
@@ -114,7 +118,7 @@ int main(int argc, char** argv) {
       spdlog::error("--motor-csv: cannot write {}", motor_csv);
       return 2;
     }
-    std::fprintf(motor_log, "t_s,current_ma,velocity,rotation_deg,stop_reason\n");
+    std::fprintf(motor_log, "t_s,current_ma,velocity,rotation_deg,stop_reason,present_velocity\n");
   }
   rec.object_present = scenario.object().present();
   rec.contact_motor_deg = scenario.object().contact_motor_deg();
@@ -133,12 +137,16 @@ int main(int argc, char** argv) {
         transport::topic::kMotorState, [&](const msg::MotorState& m, const transport::ReceiveInfo&) {
           if (m.motor_id() != 1) return;
           std::lock_guard<std::mutex> lock(rec.mutex);
-          if (motor_log != nullptr && m.bus_time_ns() != 0) {
-            std::fprintf(motor_log, "%.6f,%.2f,%.4f,%.2f,%d\n",
+          // One row per bus reading: samples that carry no new one (actuation not active
+          // repeats its last reading) are left out, so t_s always increases.
+          if (motor_log != nullptr && m.bus_time_ns() > rec.last_logged_bus_ns) {
+            rec.last_logged_bus_ns = m.bus_time_ns();
+            std::fprintf(motor_log, "%.6f,%.2f,%.4f,%.2f,%d,%.4f\n",
                          static_cast<double>(m.bus_time_ns() - t0_ns) / 1e9,
                          static_cast<double>(m.current_ma()),
                          static_cast<double>(m.goal_velocity_rad_s()),
-                         static_cast<double>(m.rotation_deg()), static_cast<int>(m.stop_reason()));
+                         static_cast<double>(m.rotation_deg()), static_cast<int>(m.stop_reason()),
+                         static_cast<double>(m.velocity_rad_s()));
           }
           if (rec.pending_onset_origin_ns != 0 && m.goal_velocity_rad_s() != 0.0F &&
               m.goal_write_time_ns() >= rec.pending_onset_origin_ns) {
@@ -199,6 +207,10 @@ int main(int argc, char** argv) {
         [&](const msg::CalibrationState& s, const transport::ReceiveInfo&) {
           std::lock_guard<std::mutex> lock(rec.mutex);
           if (s.phase() == msg::PHASE_DONE) rec.channels_accepted.insert(s.channel());
+          if (s.user().to_string() == user) {
+            rec.profile_ready = s.ready();
+            if (!s.ready() && s.reason().size() > 0) rec.load_reason = s.reason().to_string();
+          }
           if (s.phase() == msg::PHASE_REJECTED) {
             rec.calibration_reason = "channel " + std::to_string(s.channel()) + ": " +
                                      s.reason().to_string();
@@ -240,9 +252,36 @@ int main(int argc, char** argv) {
                  static_cast<double>(t0_ns - transport::RealtimeNs()) / 1e9);
     const double rest_s = scenario.calibration_rest_s();
     const double mvc_s = scenario.calibration_mvc_s();
+    const bool calibrates = rest_s > 0 && mvc_s > 0;
+    if (!calibrates) {
+      // No calibration in this scenario: control takes the stored profiles of the user.
+      {
+        std::lock_guard<std::mutex> lock(rec.mutex);
+        rec.profile_ready = false;
+      }
+      msg::CalibrationRequest request;
+      request.command(msg::CALIBRATION_LOAD);
+      request.user(user);
+      request_writer->Write(request);
+      const auto load_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+      while (!app.StopRequested() && std::chrono::steady_clock::now() < load_deadline) {
+        {
+          std::lock_guard<std::mutex> lock(rec.mutex);
+          if (rec.profile_ready) break;
+        }
+        app.WaitFor(std::chrono::milliseconds(20));
+      }
+      std::lock_guard<std::mutex> lock(rec.mutex);
+      if (rec.profile_ready) {
+        spdlog::info("control uses the stored profiles of {}", user);
+      } else {
+        spdlog::error("control has no usable stored profile of {}: {}", user,
+                      rec.load_reason.empty() ? "no answer" : rec.load_reason);
+      }
+    }
     // One calibration per channel, in turn, inside the scenario's rest and MVC phases of that
     // channel (with margins for the start of each phase).
-    for (int c = 0; c < channels && rest_s > 0 && mvc_s > 0; ++c) {
+    for (int c = 0; c < channels && calibrates; ++c) {
       const std::int64_t begin_ns = t0_ns + static_cast<std::int64_t>(c * (rest_s + mvc_s) * 1e9);
       sleep_until_ns(begin_ns + 200'000'000);
       if (app.StopRequested()) return 130;
@@ -271,11 +310,16 @@ int main(int argc, char** argv) {
     std::lock_guard<std::mutex> lock(rec.mutex);
     nlohmann::json summary;
     summary["scenario"] = scenario.name();
-    const bool calibrated = static_cast<int>(rec.channels_accepted.size()) == channels;
-    summary["calibration"] = calibrated                        ? "accepted"
-                             : !rec.calibration_reason.empty() ? "rejected"
-                                                               : "not finished";
-    if (!rec.calibration_reason.empty()) summary["calibration_reason"] = rec.calibration_reason;
+    if (calibrates) {
+      const bool calibrated = static_cast<int>(rec.channels_accepted.size()) == channels;
+      summary["calibration"] = calibrated                        ? "accepted"
+                               : !rec.calibration_reason.empty() ? "rejected"
+                                                                 : "not finished";
+      if (!rec.calibration_reason.empty()) summary["calibration_reason"] = rec.calibration_reason;
+    } else {
+      summary["calibration"] = rec.profile_ready ? "stored profile" : "no profile";
+      if (!rec.load_reason.empty()) summary["calibration_reason"] = rec.load_reason;
+    }
     summary["response_latency_ms"] = {{"p50", Percentile(rec.response_ms, 0.5)},
                                       {"p99", Percentile(rec.response_ms, 0.99)},
                                       {"max", Percentile(rec.response_ms, 1.0)},
@@ -343,7 +387,9 @@ int main(int argc, char** argv) {
       std::ofstream out(summary_path);
       out << text << "\n";
     }
-    return calibrated ? 0 : 1;
+    const bool ready = calibrates ? static_cast<int>(rec.channels_accepted.size()) == channels
+                                  : rec.profile_ready;
+    return ready ? 0 : 1;
   } catch (const std::exception& error) {
     spdlog::error("{}", error.what());
     return 1;

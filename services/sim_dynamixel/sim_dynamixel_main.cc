@@ -266,6 +266,7 @@ int Main(int argc, char** argv) {
   std::string log_level = "info";
   int baud = 1'000'000;
   int firmware = 46;
+  int seed = 0;
   bool help = false;
   app::Flags flags;
   flags.AddString("link", "create this symlink to the pty (e.g. /tmp/tentacle/dxl)", &link);
@@ -274,6 +275,8 @@ int Main(int argc, char** argv) {
                   &scenario_path);
   flags.AddInt("firmware", "firmware version the servos report (Fast Sync Read needs >= 45)",
                &firmware);
+  flags.AddInt("seed", "seed of the plant's current noise, replacing the scenario's (0: keep it)",
+               &seed);
   flags.AddString("log-level", "trace | debug | info | warn | error | off", &log_level);
   flags.AddBool("help", "print this help and exit", &help);
   const std::string error = flags.Parse(argc, argv);
@@ -298,6 +301,10 @@ int Main(int argc, char** argv) {
                  kProgram, baud);
     return 2;
   }
+  if (seed < 0) {
+    std::fprintf(stderr, "%s: --seed: %d is negative (0 keeps the scenario's)\n", kProgram, seed);
+    return 2;
+  }
   if (firmware < 0 || firmware > 255) {
     std::fprintf(stderr, "%s: --firmware: %d is not in 0..255\n", kProgram, firmware);
     return 2;
@@ -317,6 +324,7 @@ int Main(int argc, char** argv) {
       return 1;
     }
   }
+  if (seed > 0) scenario.set_seed(static_cast<std::uint64_t>(seed));
   if (const std::string bad = ValidateForPlant(scenario); !bad.empty()) {
     spdlog::error("{}: {}", scenario_path.empty() ? "defaults" : scenario_path, bad);
     return 1;

@@ -170,6 +170,7 @@ struct Options {
   double start_delay_s = 0.1;
   std::string start_at_ns;  // CLOCK_REALTIME of sample 0, shared with the other simulators
   double duration_s = 0.0;
+  int seed = 0;  // 0: the scenario's
   std::string log_level = "info";
   bool help = false;
 };
@@ -192,6 +193,7 @@ std::string Check(const Options& o) {
     }
   }
   if (o.duration_s < 0.0) return "--duration must be >= 0";
+  if (o.seed < 0) return "--seed must be >= 0 (0: the scenario's)";
   return {};
 }
 
@@ -215,6 +217,8 @@ int main(int argc, char** argv) {
                   "simulators; replaces --start-delay)",
                   &o.start_at_ns);
   flags.AddDouble("duration", "seconds of stream, then stop; 0: until stopped", &o.duration_s);
+  flags.AddInt("seed", "seed of the synthetic signal, replacing the scenario's (0: keep it)",
+               &o.seed);
   flags.AddString("log-level", "trace | debug | info | warn | error | off", &o.log_level);
   flags.AddBool("help", "print this help and exit", &o.help);
   const char* summary =
@@ -244,8 +248,9 @@ int main(int argc, char** argv) {
   std::optional<std::uint64_t> total_frames;
   try {
     if (o.replay.empty()) {
-      const tentacle::board::SynthSettings settings =
+      tentacle::board::SynthSettings settings =
           tentacle::board::LoadSynthSettings(o.scenario, o.rate_hz, o.channels);
+      if (o.seed > 0) settings.seed = static_cast<std::uint64_t>(o.seed);
       rate_hz = settings.sample_rate_hz;
       channels = settings.channel_count;
       adc_bits = settings.adc_bits;

@@ -44,6 +44,49 @@ const char* PhaseName(msg::CalibrationPhase phase) {
   return "?";
 }
 
+// Asks control to load the stored profiles of `user` and reports whether every channel has one.
+int Load(transport::Node& node, const std::string& user) {
+  StateBox box;
+  auto reader = node.CreateReader<msg::CalibrationState>(
+      transport::topic::kCalibrationState,
+      [&](const msg::CalibrationState& s, const transport::ReceiveInfo&) {
+        std::lock_guard<std::mutex> lock(box.mutex);
+        box.state = s;
+        ++box.version;
+        box.changed.notify_all();
+      });
+  auto writer = node.CreateWriter<msg::CalibrationRequest>(transport::topic::kCalibrationRequest);
+  if (!writer->WaitForMatched(1, std::chrono::seconds(10)) ||
+      !reader->WaitForMatched(1, std::chrono::seconds(10))) {
+    spdlog::error("tentacle-control does not answer on domain {} (is the rig running?)",
+                  node.domain_id());
+    return 1;
+  }
+  // The state control published before (transient local) arrives first; the answer is newer.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  std::unique_lock<std::mutex> lock(box.mutex);
+  const std::uint64_t before = box.version;
+  lock.unlock();
+  msg::CalibrationRequest request;
+  request.command(msg::CALIBRATION_LOAD);
+  request.user(user);
+  writer->Write(request);
+  lock.lock();
+  const bool answered = box.changed.wait_for(lock, std::chrono::seconds(5), [&] {
+    return box.version > before && box.state && box.state->user().to_string() == user;
+  });
+  if (!answered) {
+    spdlog::error("tentacle-control did not answer the request to load the profiles of {}", user);
+    return 1;
+  }
+  if (!box.state->ready()) {
+    spdlog::error("tentacle-control has no usable profile: {}", box.state->reason().to_string());
+    return 1;
+  }
+  std::printf("tentacle-control uses the stored profiles of %s\n", user.c_str());
+  return 0;
+}
+
 int Calibrate(tentacle::app::App& app, transport::Node& node, const std::string& user,
               const std::string& method, int channel, double rest_s, double contraction_s,
               double reference_activation, bool yes) {
@@ -65,8 +108,8 @@ int Calibrate(tentacle::app::App& app, transport::Node& node, const std::string&
   const bool rvc = method == "rvc";
   std::printf("Calibration of %s, channel %d (%s)\n", user.c_str(), channel,
               rvc ? "submaximal reference, RVC" : "maximal voluntary contraction, MVC");
-  std::printf("1. Rest: relax the arm completely for %.0f s.\n", rest_s);
-  std::printf("2. Then %s for %.0f s.\n",
+  std::printf("1. Rest: relax the arm completely for %g s.\n", rest_s);
+  std::printf("2. Then %s for %g s.\n",
               rvc ? "hold the reference contraction (e.g. the forearm against gravity)"
                   : "contract as hard as you can",
               contraction_s);
@@ -127,7 +170,8 @@ int Calibrate(tentacle::app::App& app, transport::Node& node, const std::string&
     } else if (s.phase() == msg::PHASE_DONE && started) {
       std::printf("\nAccepted: rest level %.1f, %s level %.1f (ADC counts of the envelope). The "
                   "profile is stored and in use.\n",
-                  s.rest_level(), rvc ? "reference" : "MVC", s.reference_level());
+                  static_cast<double>(s.rest_level()), rvc ? "reference" : "MVC",
+                  static_cast<double>(s.reference_level()));
       return 0;
     } else if (s.phase() == msg::PHASE_REJECTED) {
       std::printf("\nRejected: %s\n", s.reason().c_str());
@@ -177,20 +221,7 @@ int main(int argc, char** argv) {
     auto options = app.NodeOptions();
     options.publish_health = false;
     transport::Node node(options);
-    if (positional[0] == "load") {
-      auto writer = node.CreateWriter<msg::CalibrationRequest>(transport::topic::kCalibrationRequest);
-      if (!writer->WaitForMatched(1, std::chrono::seconds(10))) {
-        spdlog::error("tentacle-control does not answer on domain {}", node.domain_id());
-        return 1;
-      }
-      msg::CalibrationRequest request;
-      request.command(msg::CALIBRATION_LOAD);
-      request.user(user);
-      writer->Write(request);
-      std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let it be delivered
-      std::printf("asked tentacle-control to load the profiles of %s\n", user.c_str());
-      return 0;
-    }
+    if (positional[0] == "load") return Load(node, user);
     return Calibrate(app, node, user, method, channel, rest_s, contraction_s,
                      reference_activation, yes);
   } catch (const std::exception& error) {

@@ -35,3 +35,16 @@ set_tests_properties(three_host_netns_test PROPERTIES SKIP_REGULAR_EXPRESSION "\
 add_dependencies(three_host_netns_test tentacle-launch tentacle-sim-emg tentacle-sim-dynamixel
   tentacle-sim-band tentacle-sensing tentacle-control tentacle-actuation tentacle-detection
   tentacle-haptics tentacle-monitor tentacle-session)
+
+# The contact-detection experiment: 20 seeded runs of the whole rig.
+tentacle_cc_test(NAME detection_trials_test SRCS detection_trials_test.cc
+  DEPS tentacle::test_support nlohmann_json::nlohmann_json LABELS multiprocess TIMEOUT 600
+  RUN_SERIAL)
+add_dependencies(detection_trials_test tentacle-launch tentacle-sim-emg tentacle-sim-dynamixel
+  tentacle-sim-band tentacle-sensing tentacle-control tentacle-actuation tentacle-detection
+  tentacle-haptics tentacle-monitor tentacle-session)
+
+# The operator's calibration flow: tentaclectl against the real sensing and control.
+tentacle_cc_test(NAME tentaclectl_test SRCS tentaclectl_test.cc DEPS tentacle::test_support
+  LABELS multiprocess TIMEOUT 120)
+add_dependencies(tentaclectl_test tentaclectl tentacle-sim-emg tentacle-sensing tentacle-control)

@@ -110,8 +110,11 @@ const ContactDetectorConfig& Checked(const ContactDetectorConfig& config) {
 ContactDetector::ContactDetector(const ContactDetectorConfig& config)
     : config_(Checked(config)),
       filter_(config.cutoff_hz, config.sample_rate_hz),
+      velocity_filter_(config.cutoff_hz, config.sample_rate_hz),
       settle_samples_(static_cast<int>(SamplesIn(config.settle_s, config.sample_rate_hz))),
       baseline_(static_cast<std::size_t>(SamplesIn(config.baseline_s, config.sample_rate_hz))),
+      baseline_dv_(config.motion_compensation ? baseline_.size() : 0),
+      baseline_da_(config.motion_compensation ? baseline_.size() : 0),
       scratch_(baseline_.size()) {
   Reset();
 }
@@ -124,6 +127,13 @@ void ContactDetector::Reset() noexcept {
   last_current_ma_ = 0.0;
   filtered_ma_ = kNaN;
   slope_ma_s_ = 0.0;
+  compared_ma_s_ = 0.0;
+  filtered_velocity_ = 0.0;
+  dv_ = 0.0;
+  da_ = 0.0;
+  velocity_gain_ = 0.0;
+  acceleration_gain_ = 0.0;
+  last_velocity_rad_s_ = 0.0;
   direction_ = 0;
   settle_left_ = 0;
   baseline_count_ = 0;
@@ -183,7 +193,63 @@ void ContactDetector::EndMotion() noexcept {
   mean_ma_s_ = kNaN;
   std_ma_s_ = kNaN;
   threshold_ma_s_ = kNaN;
+  velocity_gain_ = 0.0;
+  acceleration_gain_ = 0.0;
   run_ = 0;
+}
+
+void ContactDetector::StepVelocity(double velocity_rad_s, double sign) noexcept {
+  const double filtered = velocity_filter_.Step(velocity_rad_s);
+  const double dv = (filtered - filtered_velocity_) * config_.sample_rate_hz * sign;
+  da_ = (dv - dv_) * config_.sample_rate_hz;
+  dv_ = dv;
+  filtered_velocity_ = filtered;
+}
+
+void ContactDetector::FitMotion(std::size_t n) noexcept {
+  // Least squares of the slope on the velocity's slope and its derivative, centred (the
+  // constant is the residual's mean, which mu takes).
+  double mean_y = 0.0, mean_v = 0.0, mean_a = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    mean_y += baseline_[i];
+    mean_v += baseline_dv_[i];
+    mean_a += baseline_da_[i];
+  }
+  const auto count = static_cast<double>(n);
+  mean_y /= count;
+  mean_v /= count;
+  mean_a /= count;
+  double svv = 0.0, saa = 0.0, sva = 0.0, svy = 0.0, say = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double y = baseline_[i] - mean_y;
+    const double v = baseline_dv_[i] - mean_v;
+    const double a = baseline_da_[i] - mean_a;
+    svv += v * v;
+    saa += a * a;
+    sva += v * a;
+    svy += v * y;
+    say += a * y;
+  }
+  double syy = 0.0;
+  for (std::size_t i = 0; i < n; ++i) syy += (baseline_[i] - mean_y) * (baseline_[i] - mean_y);
+  const double det = svv * saa - sva * sva;
+  double beta = 0.0, gamma = 0.0;
+  if (det > 1e-9 * svv * saa && det > 0.0) {
+    beta = (saa * svy - sva * say) / det;
+    gamma = (svv * say - sva * svy) / det;
+  } else if (svv > 0.0) {
+    beta = svy / svv;
+  }
+  // Keep the fit only when the motion explains a real part of the slope's variance. At a steady
+  // speed the regressors hold only the filter's fading start transient, and a fit to noise would
+  // give huge, meaningless gains.
+  const double explained = beta * svy + gamma * say;  // regression sum of squares
+  const bool meaningful = syy > 0.0 && explained >= kMinExplainedVariance * syy;
+  velocity_gain_ = meaningful ? beta : 0.0;
+  acceleration_gain_ = meaningful ? gamma : 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    baseline_[i] -= velocity_gain_ * baseline_dv_[i] + acceleration_gain_ * baseline_da_[i];
+  }
 }
 
 double ContactDetector::Median(std::size_t n) noexcept {
@@ -198,6 +264,7 @@ double ContactDetector::Median(std::size_t n) noexcept {
 
 void ContactDetector::FinishBaseline() noexcept {
   const std::size_t n = baseline_count_;
+  if (config_.motion_compensation) FitMotion(n);
   double center = 0.0;  // mean, or median when robust
   double sigma = 0.0;
   if (config_.robust) {
@@ -225,15 +292,23 @@ void ContactDetector::FinishBaseline() noexcept {
 
 std::optional<Detection> ContactDetector::Update(double t_s, double current_ma,
                                                  double velocity_rad_s) noexcept {
-  const bool valid = std::isfinite(current_ma) && std::isfinite(velocity_rad_s);
+  return Update(t_s, current_ma, velocity_rad_s, velocity_rad_s);
+}
+
+std::optional<Detection> ContactDetector::Update(double t_s, double current_ma,
+                                                 double velocity_rad_s,
+                                                 double present_velocity_rad_s) noexcept {
+  const bool valid = std::isfinite(current_ma) && std::isfinite(velocity_rad_s) &&
+                     (!config_.motion_compensation || std::isfinite(present_velocity_rad_s));
   if (!valid) {
     ++invalid_samples_;
     run_ = 0;
     if (primed_) {
+      const double sign = config_.directional && direction_ < 0 ? -1.0 : 1.0;
       const double filtered = filter_.Step(Despike(last_current_ma_));
-      slope_ma_s_ = (filtered - filtered_ma_) * config_.sample_rate_hz *
-                    (config_.directional && direction_ < 0 ? -1.0 : 1.0);
+      slope_ma_s_ = (filtered - filtered_ma_) * config_.sample_rate_hz * sign;
       filtered_ma_ = filtered;
+      if (config_.motion_compensation) StepVelocity(last_velocity_rad_s_, sign);
     }
     // Time passes during settling even when the reading is lost.
     if (phase_ == Phase::kSettling && --settle_left_ <= 0) phase_ = Phase::kBaseline;
@@ -256,6 +331,10 @@ std::optional<Detection> ContactDetector::Update(double t_s, double current_ma,
     median_next_ = 0;
     filter_.Prime(current_ma);
     filtered_ma_ = current_ma;
+    velocity_filter_.Prime(present_velocity_rad_s);
+    filtered_velocity_ = present_velocity_rad_s;
+    dv_ = 0.0;
+    da_ = 0.0;
     primed_ = true;
     slope_ma_s_ = 0.0;
   } else {
@@ -263,8 +342,11 @@ std::optional<Detection> ContactDetector::Update(double t_s, double current_ma,
     const double sign = config_.directional && direction_ < 0 ? -1.0 : 1.0;
     slope_ma_s_ = (filtered - filtered_ma_) * config_.sample_rate_hz * sign;
     filtered_ma_ = filtered;
+    if (config_.motion_compensation) StepVelocity(present_velocity_rad_s, sign);
   }
   last_current_ma_ = current_ma;
+  last_velocity_rad_s_ = present_velocity_rad_s;
+  compared_ma_s_ = slope_ma_s_;
 
   switch (phase_) {
     case Phase::kIdle:
@@ -274,6 +356,10 @@ std::optional<Detection> ContactDetector::Update(double t_s, double current_ma,
       if (--settle_left_ <= 0) phase_ = Phase::kBaseline;
       return std::nullopt;
     case Phase::kBaseline:
+      if (config_.motion_compensation) {
+        baseline_dv_[baseline_count_] = dv_;
+        baseline_da_[baseline_count_] = da_;
+      }
       baseline_[baseline_count_++] = slope_ma_s_;
       if (baseline_count_ == baseline_.size()) FinishBaseline();
       return std::nullopt;
@@ -281,7 +367,10 @@ std::optional<Detection> ContactDetector::Update(double t_s, double current_ma,
       break;
   }
 
-  if (!(slope_ma_s_ > threshold_ma_s_)) {
+  if (config_.motion_compensation) {
+    compared_ma_s_ = slope_ma_s_ - velocity_gain_ * dv_ - acceleration_gain_ * da_;
+  }
+  if (!(compared_ma_s_ > threshold_ma_s_)) {
     run_ = 0;
     return std::nullopt;
   }
@@ -289,7 +378,9 @@ std::optional<Detection> ContactDetector::Update(double t_s, double current_ma,
   phase_ = Phase::kDetected;
   Detection detection;
   detection.t_s = t_s;
-  detection.slope_ma_s = slope_ma_s_;
+  detection.slope_ma_s = compared_ma_s_;
+  detection.velocity_gain = velocity_gain_;
+  detection.acceleration_gain = acceleration_gain_;
   detection.threshold_ma_s = threshold_ma_s_;
   detection.mean_ma_s = mean_ma_s_;
   detection.std_ma_s = std_ma_s_;

@@ -106,11 +106,13 @@ MotorLog ParseMotorLogCsv(std::istream& in, const std::string& source) {
   int t_column = -1;
   int current_column = -1;
   int velocity_column = -1;
+  int present_column = -1;
   for (std::size_t i = 0; i < names.size(); ++i) {
     int* target = nullptr;
     if (names[i] == "t_s") target = &t_column;
     if (names[i] == "current_ma") target = &current_column;
     if (names[i] == "velocity") target = &velocity_column;
+    if (names[i] == "present_velocity") target = &present_column;
     if (target == nullptr) continue;
     if (*target >= 0) {
       throw MotorLogError(source, line_number, "column '" + names[i] + "' appears twice");
@@ -127,6 +129,7 @@ MotorLog ParseMotorLogCsv(std::istream& in, const std::string& source) {
 
   MotorLog log;
   log.has_velocity = velocity_column >= 0;
+  log.has_present_velocity = present_column >= 0;
   while (std::getline(in, line)) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -147,6 +150,10 @@ MotorLog ParseMotorLogCsv(std::istream& in, const std::string& source) {
     read(t_column, "t_s", &row.t_s);
     read(current_column, "current_ma", &row.current_ma);
     if (log.has_velocity) read(velocity_column, "velocity", &row.velocity_rad_s);
+    row.present_velocity_rad_s = row.velocity_rad_s;
+    if (log.has_present_velocity) {
+      read(present_column, "present_velocity", &row.present_velocity_rad_s);
+    }
     if (!log.rows.empty() && !(row.t_s > log.rows.back().t_s)) {
       throw MotorLogError(source, line_number,
                           "t_s " + fields[static_cast<std::size_t>(t_column)] +
@@ -200,8 +207,11 @@ std::vector<Detection> DetectInLog(const MotorLog& log, const ContactDetectorCon
   std::vector<Detection> detections;
   for (const MotorLogRow& row : log.rows) {
     const double velocity = log.has_velocity ? row.velocity_rad_s : always_moving_rad_s;
+    const double present = log.has_velocity || log.has_present_velocity
+                               ? row.present_velocity_rad_s
+                               : always_moving_rad_s;
     const Phase before = detector.phase();
-    if (auto detection = detector.Update(row.t_s, row.current_ma, velocity)) {
+    if (auto detection = detector.Update(row.t_s, row.current_ma, velocity, present)) {
       detections.push_back(*detection);
     }
     if (before != Phase::kArmed && detector.phase() == Phase::kArmed) ++armed;

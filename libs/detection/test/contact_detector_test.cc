@@ -431,6 +431,90 @@ TEST(ContactDetector, SpeedingUpIsNotAContact) {
   }
 }
 
+// A user whose speed wanders (two slow sines around 3 rad/s, as an unsteady contraction gives):
+// the current follows the speed through friction and the speed's change through inertia.
+constexpr double kFrictionMaPerRadS = 30.0;
+constexpr double kInertiaMaPerRadS2 = 4.0;
+
+Scenario WanderingUserScenario(std::uint32_t seed, bool contact) {
+  Scenario s;
+  s.seed = seed;
+  s.duration_s = 4.0;
+  const double phase = 0.7 * seed;
+  auto velocity = [phase](double t) {
+    if (t < kStartS) return 0.0;
+    return 3.0 + 1.5 * std::sin(2.0 * M_PI * 0.8 * t + phase) +
+           0.8 * std::sin(2.0 * M_PI * 2.1 * t + 2.0 * phase);
+  };
+  auto acceleration = [phase](double t) {
+    if (t < kStartS) return 0.0;
+    return 1.5 * 2.0 * M_PI * 0.8 * std::cos(2.0 * M_PI * 0.8 * t + phase) +
+           0.8 * 2.0 * M_PI * 2.1 * std::cos(2.0 * M_PI * 2.1 * t + 2.0 * phase);
+  };
+  s.velocity_rad_s = velocity;
+  s.current_ma = [=](double t) {
+    return MotionCurrentMa(t, kStartS) + kFrictionMaPerRadS * velocity(t) +
+           kInertiaMaPerRadS2 * acceleration(t) +
+           (contact ? ContactRiseMa(t, kContactS, 1000.0) : 0.0);
+  };
+  return s;
+}
+
+TEST(ContactDetector, MotionCompensationTakesTheUsersSpeedOutOfTheSlope) {
+  ContactDetectorConfig plain;
+  ContactDetectorConfig compensated;
+  compensated.motion_compensation = true;
+  double plain_delay_sum_s = 0.0, compensated_delay_sum_s = 0.0, max_delay_s = 0.0;
+  int plain_found = 0;
+  for (std::uint32_t seed = 1; seed <= 10; ++seed) {
+    // No object: no contact either way.
+    const auto free_motion = Render(WanderingUserScenario(seed, false));
+    EXPECT_TRUE(Detect(compensated, free_motion).empty()) << "seed " << seed;
+    const auto samples = Render(WanderingUserScenario(seed, true));
+    const auto detections = Detect(compensated, samples);
+    ASSERT_EQ(detections.size(), 1u) << "seed " << seed;
+    const double delay_s = detections[0].t_s - kContactS;
+    EXPECT_GE(delay_s, 0.0) << "seed " << seed;
+    EXPECT_LT(delay_s, 0.05) << "seed " << seed;
+    compensated_delay_sum_s += delay_s;
+    max_delay_s = std::max(max_delay_s, delay_s);
+    // The fit finds the friction and inertia the current was made with (the same low-pass is on
+    // both sides of the fit, so it does not bias the gains).
+    EXPECT_NEAR(detections[0].velocity_gain, kFrictionMaPerRadS, 3.0) << "seed " << seed;
+    EXPECT_NEAR(detections[0].acceleration_gain, kInertiaMaPerRadS2, 1.0) << "seed " << seed;
+    // The plain rule's threshold has to clear the speed's swings, so it is far higher and the
+    // contact is found later, if at all.
+    const auto plain_detections = Detect(plain, samples);
+    if (!plain_detections.empty() && plain_detections[0].t_s >= kContactS) {
+      ++plain_found;
+      plain_delay_sum_s += plain_detections[0].t_s - kContactS;
+      EXPECT_GT(plain_detections[0].threshold_ma_s, 2.0 * detections[0].threshold_ma_s)
+          << "seed " << seed;
+    }
+  }
+  const double compensated_mean_s = compensated_delay_sum_s / 10.0;
+  const double plain_mean_s = plain_found ? plain_delay_sum_s / plain_found : 1.0;
+  std::printf("wandering user, 10 seeds: compensated: 10 found, mean delay %.1f ms, max %.1f ms; "
+              "plain: %d found, mean delay %.1f ms\n",
+              1e3 * compensated_mean_s, 1e3 * max_delay_s, plain_found, 1e3 * plain_mean_s);
+  EXPECT_LT(compensated_mean_s, 0.75 * plain_mean_s);
+}
+
+TEST(ContactDetector, MotionCompensationWithoutSpeedChangesIsThePlainRule) {
+  // A constant speed gives nothing to fit: the gains are 0 and the detection is the plain one.
+  ContactDetectorConfig compensated;
+  compensated.motion_compensation = true;
+  const auto samples = Render(ContactScenario(1000.0, 7));
+  const auto plain = Detect(ContactDetectorConfig{}, samples);
+  const auto fitted = Detect(compensated, samples);
+  ASSERT_EQ(plain.size(), 1u);
+  ASSERT_EQ(fitted.size(), 1u);
+  EXPECT_DOUBLE_EQ(fitted[0].t_s, plain[0].t_s);
+  EXPECT_DOUBLE_EQ(fitted[0].threshold_ma_s, plain[0].threshold_ma_s);
+  EXPECT_EQ(fitted[0].velocity_gain, 0.0);
+  EXPECT_EQ(fitted[0].acceleration_gain, 0.0);
+}
+
 // Reference statistics computed here independently (sorting, not nth_element).
 void ExpectBaselineStatistics(bool robust, double baseline_s) {
   ContactDetectorConfig config;

@@ -44,27 +44,32 @@ TEST(ContactDetectorHeap, CountingAllocatorSeesAllocations) {
 
 TEST(ContactDetectorHeap, UpdateNeverAllocates) {
   const auto samples = EveryPhase();
-  for (const bool robust : {false, true}) {
-    ContactDetectorConfig config;
-    config.robust = robust;
-    for (const int median : {1, 3, 7}) {
-      config.median_samples = median;
-      ContactDetector detector(config);  // allocates its buffers here, before counting
-      int detections = 0;
-      const testing::AllocationCounter counter;
-      for (const auto& s : samples) {
-        if (detector.Update(s.t_s, s.current_ma, s.velocity_rad_s)) ++detections;
+  for (const bool compensated : {false, true}) {
+    for (const bool robust : {false, true}) {
+      ContactDetectorConfig config;
+      config.robust = robust;
+      config.motion_compensation = compensated;
+      for (const int median : {1, 3, 7}) {
+        config.median_samples = median;
+        ContactDetector detector(config);  // allocates its buffers here, before counting
+        int detections = 0;
+        const testing::AllocationCounter counter;
+        for (const auto& s : samples) {
+          if (detector.Update(s.t_s, s.current_ma, s.velocity_rad_s)) ++detections;
+        }
+        detector.Reset();
+        for (const auto& s : samples) {
+          if (detector.Update(s.t_s, s.current_ma, s.velocity_rad_s)) ++detections;
+        }
+        const std::size_t allocations = counter.count();
+        EXPECT_EQ(allocations, 0u) << "compensated=" << compensated << " robust=" << robust
+                                   << " median=" << median << " over "
+                                   << 2 * samples.size() << " samples";
+        EXPECT_EQ(detections, 4) << "compensated=" << compensated << " robust=" << robust
+                                 << " median=" << median
+                                 << ": every phase must have been exercised";
+        EXPECT_GT(detector.invalid_samples(), 0);
       }
-      detector.Reset();
-      for (const auto& s : samples) {
-        if (detector.Update(s.t_s, s.current_ma, s.velocity_rad_s)) ++detections;
-      }
-      const std::size_t allocations = counter.count();
-      EXPECT_EQ(allocations, 0u) << "robust=" << robust << " median=" << median << " over "
-                                 << 2 * samples.size() << " samples";
-      EXPECT_EQ(detections, 4) << "robust=" << robust << " median=" << median
-                               << ": every phase must have been exercised";
-      EXPECT_GT(detector.invalid_samples(), 0);
     }
   }
 }

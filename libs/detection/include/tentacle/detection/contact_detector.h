@@ -53,6 +53,14 @@ struct ContactDetectorConfig {
   /// Multiply the slope by the sign of the motion, so a rising load is a positive slope in both
   /// directions (the XM430's Present Current is signed and follows the torque).
   bool directional = true;
+  /// Take out the part of the slope the motion itself explains (not in the paper). The present
+  /// velocity fed to Update() (or the velocity, without one) goes through the same low-pass as
+  /// the current; over the baseline window the
+  /// current's slope is fitted by least squares as beta * (the velocity's slope) + gamma * (its
+  /// second derivative), i.e. friction and inertia, and from then on the residual slope is what
+  /// is compared with mu + k sigma (mu and sigma of the residual). A user whose speed wanders
+  /// then no longer looks like a load, and the threshold can sit much lower (docs/detection.md).
+  bool motion_compensation = false;
 };
 
 /// Longest running median on the raw current.
@@ -61,6 +69,9 @@ inline constexpr int kMaxMedianSamples = 7;
 inline constexpr int kMinBaselineSamples = 10;
 /// Most samples for the baseline or the settling time (bounds the buffer and the counters).
 inline constexpr int kMaxWindowSamples = 1 << 20;
+/// Motion compensation keeps its fit only when it explains at least this share of the baseline
+/// slope's variance (at a steady speed there is nothing to fit).
+inline constexpr double kMinExplainedVariance = 0.2;
 /// Scale from the median absolute deviation to sigma for normally distributed data.
 inline constexpr double kMadToSigma = 1.4826;
 
@@ -77,6 +88,10 @@ struct Detection {
   double std_ma_s = 0.0;        ///< sigma: standard deviation (or 1.4826 MAD), after the floor
   double filtered_ma = 0.0;     ///< filtered current at that sample
   double motion_start_s = 0.0;  ///< time of the first sample of this motion
+  /// With motion_compensation: the fitted gains (mA/s per rad/s^2, mA/s per rad/s^3); slope_ma_s
+  /// is then the residual slope. 0 without.
+  double velocity_gain = 0.0;
+  double acceleration_gain = 0.0;
 };
 
 /// Where the detector is within the current motion.
@@ -106,6 +121,12 @@ class ContactDetector {
   /// current (the time base stays uniform and nothing non-finite enters the state), the motion
   /// state is kept, the sample is left out of the baseline and it breaks a run above threshold.
   std::optional<Detection> Update(double t_s, double current_ma, double velocity_rad_s) noexcept;
+  /// The same, with the servo's present velocity for motion_compensation: the current follows
+  /// how the motor really moves, which lags the goal (profile acceleration, the velocity loop).
+  /// `velocity_rad_s` (the goal) still decides what a motion is. Without compensation the
+  /// present velocity is ignored; with it, a non-finite one makes the sample invalid.
+  std::optional<Detection> Update(double t_s, double current_ma, double velocity_rad_s,
+                                  double present_velocity_rad_s) noexcept;
 
   /// Forgets everything, including the filter state, as if newly constructed.
   void Reset() noexcept;
@@ -116,6 +137,12 @@ class ContactDetector {
   double filtered_ma() const { return filtered_ma_; }
   /// Directed slope of the last sample, mA/s (0 until two samples were filtered).
   double slope_ma_s() const { return slope_ma_s_; }
+  /// The slope compared with the threshold: slope_ma_s(), or with motion_compensation the
+  /// residual once armed.
+  double compared_ma_s() const { return compared_ma_s_; }
+  /// Gains of the motion fit of the current motion (0 until armed, or without compensation).
+  double velocity_gain() const { return velocity_gain_; }
+  double acceleration_gain() const { return acceleration_gain_; }
   /// Baseline statistics and threshold of the current motion, mA/s; NaN until armed.
   double mean_ma_s() const { return mean_ma_s_; }
   double std_ma_s() const { return std_ma_s_; }
@@ -134,14 +161,19 @@ class ContactDetector {
   void StartMotion(int direction, double t_s) noexcept;
   void EndMotion() noexcept;
   void FinishBaseline() noexcept;
+  void FitMotion(std::size_t n) noexcept;  // velocity_gain_, acceleration_gain_ over the baseline
+  void StepVelocity(double velocity_rad_s, double sign) noexcept;
   double Median(std::size_t n) noexcept;  // of scratch_[0, n), reorders it
 
   ContactDetectorConfig config_;
   ButterworthLowPass filter_;
+  ButterworthLowPass velocity_filter_;  // the same low-pass, on the velocity (compensation)
   std::array<double, kMaxMedianSamples> median_ring_{};  // last median_samples raw currents
   std::size_t median_next_ = 0;
   int settle_samples_ = 0;
   std::vector<double> baseline_;  // slopes of the baseline window, sized at construction
+  std::vector<double> baseline_dv_;  // the velocity's slope and its derivative over the window
+  std::vector<double> baseline_da_;  // (motion compensation only; empty otherwise)
   std::vector<double> scratch_;   // for the median and the MAD, sized at construction
 
   Phase phase_ = Phase::kIdle;
@@ -149,6 +181,13 @@ class ContactDetector {
   double last_current_ma_ = 0.0;
   double filtered_ma_ = std::numeric_limits<double>::quiet_NaN();
   double slope_ma_s_ = 0.0;
+  double compared_ma_s_ = 0.0;
+  double filtered_velocity_ = 0.0;
+  double dv_ = 0.0;  // directed slope of the filtered velocity, rad/s^2
+  double da_ = 0.0;  // its derivative, rad/s^3
+  double velocity_gain_ = 0.0;
+  double acceleration_gain_ = 0.0;
+  double last_velocity_rad_s_ = 0.0;
   int direction_ = 0;
   int settle_left_ = 0;
   std::size_t baseline_count_ = 0;

@@ -29,12 +29,16 @@ struct MotorLogRow {
   double t_s = 0.0;
   double current_ma = 0.0;
   double velocity_rad_s = 0.0;  ///< 0 when the log has no velocity column
+  /// The servo's present velocity (column present_velocity), for motion compensation; the
+  /// velocity when the log has none.
+  double present_velocity_rad_s = 0.0;
   int line = 0;                 ///< 1-based line in the source, for messages
 };
 
 struct MotorLog {
   std::vector<MotorLogRow> rows;
   bool has_velocity = false;
+  bool has_present_velocity = false;
 };
 
 /// Parses CSV from `in`; `source` names it in errors. Blank lines and lines starting with '#' are

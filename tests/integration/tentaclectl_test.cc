@@ -1,0 +1,120 @@
+// The calibration flow with a person's command (domain 73): the simulated board (a user at rest,
+// then contracting as hard as they can, then at rest again), tentacle-sensing and tentacle-control
+// as processes, and `tentaclectl calibrate` as the operator would run it. The first calibration
+// guides rest and MVC with a countdown, is accepted and stored, and control uses it; a second one
+// without a real contraction is rejected with its reason; `tentaclectl load` reports whether
+// control now has a usable profile.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "process.h"
+
+namespace tentacle::testing {
+namespace {
+
+using std::chrono::milliseconds;
+
+std::int64_t RealtimeNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+std::string Joined(ChildProcess& process) {
+  std::string all;
+  for (const auto& line : process.AllLines()) all += line + "\n";
+  return all;
+}
+
+void SleepUntilNs(std::int64_t t_ns) {
+  while (RealtimeNs() < t_ns) std::this_thread::sleep_for(milliseconds(10));
+}
+
+TEST(Tentaclectl, CalibrateGuidesStoresRejectsAndLoads) {
+  const std::string dir = ::testing::TempDir() + "/tentaclectl";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream config(dir + "/control.txtpb");
+    config << "profile_dir: \"" << dir << "/profiles\"\n";
+  }
+  const std::vector<std::string> domain = {"--domain", "73"};
+  const std::int64_t t0_ns = RealtimeNs() + 1'000'000'000;
+  ChildProcess board(BinPath("tentacle-sim-emg"),
+                     {"--link", dir + "/emg", "--scenario",
+                      std::string(TENTACLE_SOURCE_DIR) +
+                          "/tests/integration/data/calibration_session.txtpb",
+                      "--start-at-ns", std::to_string(t0_ns), "--log-level", "warn"},
+                     {}, dir + "/sim-emg.stderr");
+  ASSERT_TRUE(board.WaitForLine(
+      [](const std::string& l) { return l.find("start_time_ns") != std::string::npos; },
+      milliseconds(10000)));
+  ChildProcess sensing(BinPath("tentacle-sensing"),
+                       {"--device", dir + "/emg", "--config",
+                        std::string(TENTACLE_SOURCE_DIR) + "/deploy/sim-rig/sensing.txtpb",
+                        "--domain", "73"},
+                       {}, dir + "/sensing.stderr");
+  ChildProcess control(BinPath("tentacle-control"),
+                       {"--config", dir + "/control.txtpb", "--domain", "73"}, {},
+                       dir + "/control.stderr");
+
+  // Started 5.5 s in, tentaclectl asks within about a second: rest (2.5 s) ends before the
+  // contraction at 10 s, and the 3 s contraction phase overlaps it by 1.5 s or more.
+  SleepUntilNs(t0_ns + 5'500'000'000);
+  ChildProcess good(BinPath("tentaclectl"),
+                    {"calibrate", "--user", "ada", "--rest-s", "2.5", "--contraction-s", "3",
+                     "--yes", "--domain", "73"},
+                    {}, dir + "/good.stderr");
+  const auto good_status = good.Wait(milliseconds(30000));
+  const std::string good_out = Joined(good);
+  std::printf("tentaclectl calibrate (accepted):\n%s\n", good_out.c_str());
+  ASSERT_TRUE(good_status.has_value());
+  EXPECT_EQ(*good_status, 0) << good_out;
+  for (const char* text : {"1. Rest", "2. Then contract as hard as you can", "REST - relax",
+                           "CONTRACT NOW", "Accepted: rest level"}) {
+    EXPECT_NE(good_out.find(text), std::string::npos) << "missing '" << text << "'";
+  }
+  EXPECT_NE(good_out.find(" 3 2 1"), std::string::npos) << "no countdown";
+  EXPECT_TRUE(std::filesystem::exists(dir + "/profiles/ada/channel0.txtpb"));
+
+  // A second calibration (another user) during rest: no contraction, rejected with the reason.
+  SleepUntilNs(t0_ns + 17'000'000'000);
+  ChildProcess bad(BinPath("tentaclectl"),
+                   {"calibrate", "--user", "bob", "--rest-s", "2.5", "--contraction-s", "3",
+                    "--yes", "--domain", "73"},
+                   {}, dir + "/bad.stderr");
+  const auto bad_status = bad.Wait(milliseconds(30000));
+  const std::string bad_out = Joined(bad);
+  std::printf("tentaclectl calibrate (no contraction):\n%s\n", bad_out.c_str());
+  ASSERT_TRUE(bad_status.has_value());
+  EXPECT_EQ(*bad_status, 1);
+  EXPECT_NE(bad_out.find("Rejected: "), std::string::npos) << bad_out;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/profiles/bob/channel0.txtpb"));
+
+  // Loading: the stored profile works, a user without one is refused with the reason.
+  ChildProcess load(BinPath("tentaclectl"), {"load", "--user", "ada", "--domain", "73"}, {},
+                    dir + "/load.stderr");
+  EXPECT_EQ(load.Wait(milliseconds(20000)).value_or(-1), 0) << Joined(load);
+  EXPECT_NE(Joined(load).find("uses the stored profiles of ada"), std::string::npos);
+  ChildProcess none(BinPath("tentaclectl"), {"load", "--user", "nobody", "--domain", "73"}, {},
+                    dir + "/none.stderr");
+  EXPECT_EQ(none.Wait(milliseconds(20000)).value_or(-1), 1);
+  std::ifstream none_err(dir + "/none.stderr");
+  std::stringstream none_buffer;
+  none_buffer << none_err.rdbuf();
+  const std::string none_text = none_buffer.str();
+  EXPECT_NE(none_text.find("no usable profile of nobody for channel 0"), std::string::npos)
+      << none_text;
+  EXPECT_EQ(control.Stop(), 0);
+  EXPECT_EQ(sensing.Stop(), 0);
+}
+
+}  // namespace
+}  // namespace tentacle::testing
