@@ -9,7 +9,7 @@
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
-    <!-- Tighten the raw EMG deadline from the table's 10 ms to 4 ms, e.g. on a rig computer with a
+    <!-- Tighten the raw EMG deadline from the table's 20 ms to 4 ms, e.g. on a rig computer with a
          PREEMPT_RT kernel where tentacle-bench-wakeup shows the board's loop never late by more
          than 2 ms. Writer and reader must agree (reader deadline >= writer's). -->
     <data_writer profile_name="tentacle/emg/raw">

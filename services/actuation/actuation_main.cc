@@ -88,8 +88,10 @@ class ActuationService {
     const auto period = std::chrono::nanoseconds(
         static_cast<std::int64_t>(1e9 / config_.bus_rate_hz()));
     auto next = std::chrono::steady_clock::now();
-    std::uint64_t overruns = 0;
-    auto last_overrun_log = std::chrono::steady_clock::now() - std::chrono::seconds(10);
+    // Overruns are counted and reported every 10 s (the bus_cycle metric shows every cycle
+    // live): a late cycle now and then on a shared machine is no fault, a tenth of them is.
+    std::uint64_t overruns = 0, window_overruns = 0, window_cycles = 0;
+    auto window_start = std::chrono::steady_clock::now();
     while (!app_.StopRequested()) {
       if (state_ == msg::ACTUATOR_UNCONFIGURED || state_ == msg::ACTUATOR_FAULT) {
         if (!TryConfigure()) {
@@ -108,13 +110,23 @@ class ActuationService {
               .count());
       next += period;
       const auto now = std::chrono::steady_clock::now();
+      ++window_cycles;
+      if (now - window_start >= std::chrono::seconds(10)) {
+        if (window_overruns > 0) {
+          const double share = static_cast<double>(window_overruns) /
+                               static_cast<double>(window_cycles);
+          spdlog::log(share > 0.1 ? spdlog::level::warn : spdlog::level::info,
+                      "{} of {} bus cycles in the last 10 s ran past their {} us period ({} "
+                      "since start)",
+                      window_overruns, window_cycles, period.count() / 1000, overruns);
+        }
+        window_overruns = 0;
+        window_cycles = 0;
+        window_start = now;
+      }
       if (now > next) {
         ++overruns;
-        if (now - last_overrun_log > std::chrono::seconds(1)) {
-          spdlog::warn("bus cycle overrun ({} so far): the cycle took longer than {} us", overruns,
-                       period.count() / 1000);
-          last_overrun_log = now;
-        }
+        ++window_overruns;
         next = now;
       } else {
         std::this_thread::sleep_until(next);

@@ -63,6 +63,7 @@ class SensingService {
         tentacle::board::BoardReaderOptions options;
         options.baud = static_cast<int>(config_.baud());
         options.silence_timeout = std::chrono::milliseconds(config_.silence_timeout_ms());
+        options.startup_timeout = std::chrono::milliseconds(config_.startup_timeout_ms());
         tentacle::board::BoardReader reader(config_.device(), options);
         spdlog::info("STREAMING from {}", config_.device());
         Stream(reader);

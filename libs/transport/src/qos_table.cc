@@ -1,12 +1,13 @@
 // The per-topic QoS values and why they are what they are.
 //
 // A deadline is the longest gap the readers of a stream tolerate, and never shorter than what the
-// machine can keep: on general-purpose Linux a periodic 1 kHz thread wakes up to 4-6 ms late now
-// and then (tentacle-bench-wakeup; on the reference 2-vCPU VM even under SCHED_FIFO), so the
-// 1 kHz streams get 10 ms (ten periods; a stalled publisher is still seen well inside the 20 ms
-// after which actuation stops the motors) and no stream gets less. Rigs on PREEMPT_RT can
-// tighten them per topic with the XML override (docs/transport.md, "Deadlines"). History depths
-// hold 100 ms of a stream, so a reader that stalls that long loses nothing. Streams use MANUAL_BY_TOPIC
+// machine can keep: on general-purpose Linux a periodic 1 kHz thread wakes late by several ms now
+// and then (tentacle-bench-wakeup; on the reference 2-vCPU VM up to 9 ms, even under
+// SCHED_FIFO), so the 1 kHz streams get 20 ms (twenty periods, the same window after which
+// actuation stops the motors without a fresh command) and no stream gets less than 10 ms. Rigs
+// on PREEMPT_RT can tighten them per topic with the XML override (docs/transport.md,
+// "Deadlines"). History depths hold 100 ms of a stream, so a reader that stalls that long loses
+// nothing. Streams use MANUAL_BY_TOPIC
 // liveliness with a lease of a few tens of periods: a killed or hung publisher is reported one
 // lease after its last sample instead of after the 20 s participant lease (see
 // docs/transport.md). Event topics use AUTOMATIC liveliness: they are silent by nature.
@@ -43,14 +44,14 @@ TopicQos Event(std::string_view name, int depth, Durability durability) {
 
 std::vector<TopicQos> BuildTable() {
   std::vector<TopicQos> table;
-  table.push_back(Stream(topic::kEmgRaw, 1000, 10, 100, 200));
-  table.push_back(Stream(topic::kEmgEnvelope, 1000, 10, 100, 200));
-  table.push_back(Stream(topic::kActivation, 1000, 10, 100, 200));
+  table.push_back(Stream(topic::kEmgRaw, 1000, 20, 100, 200));
+  table.push_back(Stream(topic::kEmgEnvelope, 1000, 20, 100, 200));
+  table.push_back(Stream(topic::kActivation, 1000, 20, 100, 200));
   // Actuation stops the motors when no command arrives within this deadline; it acts on the
   // newest command only.
   table.push_back(Stream(topic::kVelocityCommand, 1000, 20, 4, 200));
   // Per motor instance: two servos, each at the bus-cycle rate (500 Hz or more).
-  table.push_back(Stream(topic::kMotorState, 500, 10, 100, 200));
+  table.push_back(Stream(topic::kMotorState, 500, 20, 100, 200));
   table.push_back(Stream(topic::kTentacleState, 50, 100, 4, 500));
   table.push_back(Stream(topic::kTactorCommand, 50, 100, 4, 500));
   table.push_back(Stream(topic::kTactorState, 10, 250, 4, 1000));

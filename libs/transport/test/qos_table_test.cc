@@ -28,7 +28,7 @@ TEST(QosTable, StreamsHaveDeadlinesAndManualLiveliness) {
     EXPECT_EQ(qos.liveliness, Liveliness::kManualByTopic) << name;
     if (name == topic::kHealth) continue;  // liveliness asserted at 10 Hz, checked below
     EXPECT_GT(qos.lease_ms, qos.deadline_ms) << name;
-    // No deadline below what a general-purpose machine keeps (a 1 kHz loop wakes up to 4-6 ms
+    // No deadline below what a general-purpose machine keeps (a 1 kHz loop wakes up to 9 ms
     // late, docs/transport.md), and a stall of any stream the loop depends on is seen within
     // actuation's 20 ms safety window; slow streams within five periods.
     EXPECT_GE(qos.deadline_ms, 10.0) << name;
@@ -48,7 +48,7 @@ TEST(QosTable, StreamsHaveDeadlinesAndManualLiveliness) {
   TopicQos health = QosFor(topic::kHealth);
   EXPECT_LE(health.lease_ms, 1000.0);
   EXPECT_GE(health.liveliness_assert_hz * health.lease_ms / 1000.0, 3.0);
-  EXPECT_DOUBLE_EQ(QosFor(topic::kEmgRaw).deadline_ms, 10.0);
+  EXPECT_DOUBLE_EQ(QosFor(topic::kEmgRaw).deadline_ms, 20.0);
   EXPECT_DOUBLE_EQ(QosFor(topic::kVelocityCommand).deadline_ms, 20.0);
 }
 
@@ -101,7 +101,7 @@ TEST(QosConvert, RoundTripsThroughFastDdsQos) {
   }
   auto raw = ToWriterQos(QosFor(topic::kEmgRaw));
   EXPECT_EQ(raw.deadline().period.seconds, 0);
-  EXPECT_EQ(raw.deadline().period.nanosec, 10'000'000u);
+  EXPECT_EQ(raw.deadline().period.nanosec, 20'000'000u);
   EXPECT_EQ(raw.liveliness().kind, eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS);
 }
 

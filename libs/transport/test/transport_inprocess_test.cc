@@ -88,7 +88,7 @@ TEST(Transport, DeliversWithHeaderAndMeasuresLatency) {
   EXPECT_GE(r->chain_latency_p50_us, 5000.0);
   EXPECT_EQ(r->matched, 1u);
   EXPECT_EQ(r->alive_writers, 1u);
-  EXPECT_DOUBLE_EQ(r->deadline_ms, 10.0);
+  EXPECT_DOUBLE_EQ(r->deadline_ms, 20.0);
 }
 
 TEST(Transport, CountsDeadlineMissesOfAPauseOnBothSides) {
@@ -119,14 +119,14 @@ TEST(Transport, CountsDeadlineMissesOfAPauseOnBothSides) {
   auto r = Find(sub_snaps, topic::kEmgRaw, EndpointRole::kReader);
   ASSERT_NE(w, nullptr);
   ASSERT_NE(r, nullptr);
-  // A 100 ms gap under the table's 10 ms deadline is 10 missed periods; the open gap since the
-  // last write (at least 50 ms) adds 5 more until the snapshot. The upper bound allows the
+  // A 100 ms gap under the table's 20 ms deadline is 5 missed periods; the open gap since the
+  // last write (at least 50 ms) adds 2 more until the snapshot. The upper bound allows the
   // sleeps to overrun by 100 ms on a loaded machine.
-  ASSERT_DOUBLE_EQ(w->deadline_ms, 10.0);
-  EXPECT_GE(w->deadline_missed_total, 14u);
-  EXPECT_LE(w->deadline_missed_total, 25u);
-  EXPECT_GE(r->deadline_missed_total, 14u);
-  EXPECT_LE(r->deadline_missed_total, 25u);
+  ASSERT_DOUBLE_EQ(w->deadline_ms, 20.0);
+  EXPECT_GE(w->deadline_missed_total, 6u);
+  EXPECT_LE(w->deadline_missed_total, 13u);
+  EXPECT_GE(r->deadline_missed_total, 6u);
+  EXPECT_LE(r->deadline_missed_total, 13u);
 }
 
 TEST(Transport, HealthSamplesCarryEndpointFigures) {
@@ -276,7 +276,7 @@ TEST(Transport, XmlProfileNamedAfterTopicOverridesTheTable) {
   EXPECT_DOUBLE_EQ(reader->qos().deadline_ms, 7.0);
   // Topics without a profile keep the table's values.
   auto raw = node.CreateWriter<msg::EmgFrame>(topic::kEmgRaw);
-  EXPECT_DOUBLE_EQ(raw->qos().deadline_ms, 10.0);
+  EXPECT_DOUBLE_EQ(raw->qos().deadline_ms, 20.0);
   auto snaps = node.Snapshot();
   auto w = Find(snaps, "test/override", EndpointRole::kWriter);
   ASSERT_NE(w, nullptr);
