@@ -12,6 +12,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -44,24 +45,40 @@ const char* PhaseName(msg::CalibrationPhase phase) {
   return "?";
 }
 
-// Asks control to load the stored profiles of `user` and reports whether every channel has one.
-int Load(transport::Node& node, const std::string& user) {
-  StateBox box;
-  auto reader = node.CreateReader<msg::CalibrationState>(
+// The operator's line to tentacle-control: requests out, the calibration state back into `box`.
+struct ControlLink {
+  std::unique_ptr<transport::Reader<msg::CalibrationState>> reader;
+  std::unique_ptr<transport::Writer<msg::CalibrationRequest>> writer;
+};
+
+// Connects to control; logs and returns nullopt when it does not answer within 10 s.
+std::optional<ControlLink> Connect(transport::Node& node, StateBox& box) {
+  ControlLink link;
+  link.reader = node.CreateReader<msg::CalibrationState>(
       transport::topic::kCalibrationState,
-      [&](const msg::CalibrationState& s, const transport::ReceiveInfo&) {
+      [&box](const msg::CalibrationState& s, const transport::ReceiveInfo&) {
         std::lock_guard<std::mutex> lock(box.mutex);
         box.state = s;
         ++box.version;
         box.changed.notify_all();
       });
-  auto writer = node.CreateWriter<msg::CalibrationRequest>(transport::topic::kCalibrationRequest);
-  if (!writer->WaitForMatched(1, std::chrono::seconds(10)) ||
-      !reader->WaitForMatched(1, std::chrono::seconds(10))) {
+  link.writer =
+      node.CreateWriter<msg::CalibrationRequest>(transport::topic::kCalibrationRequest);
+  if (!link.writer->WaitForMatched(1, std::chrono::seconds(10)) ||
+      !link.reader->WaitForMatched(1, std::chrono::seconds(10))) {
     spdlog::error("tentacle-control does not answer on domain {} (is the rig running?)",
                   node.domain_id());
-    return 1;
+    return std::nullopt;
   }
+  return link;
+}
+
+// Asks control to load the stored profiles of `user` and reports whether every channel has one.
+int Load(transport::Node& node, const std::string& user) {
+  StateBox box;
+  auto link = Connect(node, box);
+  if (!link) return 1;
+  auto& writer = link->writer;
   // The state control published before (transient local) arrives first; the answer is newer.
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   std::unique_lock<std::mutex> lock(box.mutex);
@@ -91,20 +108,9 @@ int Calibrate(tentacle::app::App& app, transport::Node& node, const std::string&
               const std::string& method, int channel, double rest_s, double contraction_s,
               double reference_activation, bool yes) {
   StateBox box;
-  auto reader = node.CreateReader<msg::CalibrationState>(
-      transport::topic::kCalibrationState,
-      [&](const msg::CalibrationState& s, const transport::ReceiveInfo&) {
-        std::lock_guard<std::mutex> lock(box.mutex);
-        box.state = s;
-        ++box.version;
-        box.changed.notify_all();
-      });
-  auto writer = node.CreateWriter<msg::CalibrationRequest>(transport::topic::kCalibrationRequest);
-  if (!writer->WaitForMatched(1, std::chrono::seconds(10))) {
-    spdlog::error("tentacle-control does not answer on domain {} (is the rig running?)",
-                  node.domain_id());
-    return 1;
-  }
+  auto link = Connect(node, box);
+  if (!link) return 1;
+  auto& writer = link->writer;
   const bool rvc = method == "rvc";
   std::printf("Calibration of %s, channel %d (%s)\n", user.c_str(), channel,
               rvc ? "submaximal reference, RVC" : "maximal voluntary contraction, MVC");

@@ -1,3 +1,8 @@
+# Every executable of the rig (simulators, services, monitor, session, launcher).
+set(TENTACLE_RIG_EXECUTABLES tentacle-launch tentacle-sim-emg tentacle-sim-dynamixel
+  tentacle-sim-band tentacle-sensing tentacle-control tentacle-actuation tentacle-detection
+  tentacle-haptics tentacle-monitor tentacle-session)
+
 tentacle_cc_test(NAME transport_multiprocess_test SRCS transport_multiprocess_test.cc
   DEPS tentacle::test_support LABELS multiprocess TIMEOUT 180)
 add_dependencies(transport_multiprocess_test tentacle-demo-source tentacle-demo-relay
@@ -10,9 +15,7 @@ add_dependencies(geometry_tool_test tentacle-geometry)
 tentacle_cc_test(NAME sim_rig_test SRCS sim_rig_test.cc
   DEPS tentacle::test_support nlohmann_json::nlohmann_json LABELS multiprocess TIMEOUT 400
   RUN_SERIAL)
-add_dependencies(sim_rig_test tentacle-launch tentacle-sim-emg tentacle-sim-dynamixel
-  tentacle-sim-band tentacle-sensing tentacle-control tentacle-actuation tentacle-detection
-  tentacle-haptics tentacle-monitor tentacle-session)
+add_dependencies(sim_rig_test ${TENTACLE_RIG_EXECUTABLES})
 
 tentacle_cc_test(NAME actuation_safety_test SRCS actuation_safety_test.cc
   DEPS tentacle::test_support tentacle::transport nlohmann_json::nlohmann_json
@@ -32,17 +35,13 @@ tentacle_cc_test(NAME three_host_netns_test SRCS three_host_netns_test.cc
   DEPS tentacle::test_support nlohmann_json::nlohmann_json LABELS multiprocess TIMEOUT 200
   RUN_SERIAL)
 set_tests_properties(three_host_netns_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
-add_dependencies(three_host_netns_test tentacle-launch tentacle-sim-emg tentacle-sim-dynamixel
-  tentacle-sim-band tentacle-sensing tentacle-control tentacle-actuation tentacle-detection
-  tentacle-haptics tentacle-monitor tentacle-session)
+add_dependencies(three_host_netns_test ${TENTACLE_RIG_EXECUTABLES})
 
 # The contact-detection experiment: 20 seeded runs of the whole rig.
 tentacle_cc_test(NAME detection_trials_test SRCS detection_trials_test.cc
   DEPS tentacle::test_support nlohmann_json::nlohmann_json LABELS multiprocess TIMEOUT 600
   RUN_SERIAL)
-add_dependencies(detection_trials_test tentacle-launch tentacle-sim-emg tentacle-sim-dynamixel
-  tentacle-sim-band tentacle-sensing tentacle-control tentacle-actuation tentacle-detection
-  tentacle-haptics tentacle-monitor tentacle-session)
+add_dependencies(detection_trials_test ${TENTACLE_RIG_EXECUTABLES})
 
 # The operator's calibration flow: tentaclectl against the real sensing and control.
 tentacle_cc_test(NAME tentaclectl_test SRCS tentaclectl_test.cc DEPS tentacle::test_support

@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "json_file.h"
 #include "process.h"
 
 namespace tentacle::testing {
@@ -56,18 +57,13 @@ nlohmann::json RunTrial(int seed) {
       run_dir + ".stderr");
   const auto status = launch.Wait(std::chrono::seconds(60));
   EXPECT_TRUE(status.has_value()) << "seed " << seed << ": the rig did not finish in 60 s";
-  std::ifstream in(run_dir + "/summary.json");
-  std::stringstream text;
-  text << in.rdbuf();
-  nlohmann::json summary = nlohmann::json::parse(text.str(), nullptr, false);
-  if (summary.is_discarded()) {
-    std::string log;
-    for (const auto& line : launch.AllLines()) log += line + "\n";
+  auto summary = ReadJsonFile(run_dir + "/summary.json");
+  if (!summary) {
     ADD_FAILURE() << "seed " << seed << ": no summary; the rig's output:\n"
-                  << log.substr(log.size() > 4000 ? log.size() - 4000 : 0);
+                  << Tail(launch.AllLines(), 4000);
     return nlohmann::json::object();
   }
-  return summary;
+  return *summary;
 }
 
 TEST(DetectionTrials, TwentySeededGraspsDetectTheContactWithin100ms) {

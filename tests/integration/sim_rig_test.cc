@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "json_file.h"
 #include "process.h"
 
 namespace tentacle::testing {
@@ -32,16 +33,12 @@ nlohmann::json RunRig(const std::string& scenario, const std::string& domain,
                       run_dir + ".stderr");
   auto status = launch.Wait(std::chrono::seconds(150));
   EXPECT_TRUE(status.has_value()) << "the rig did not finish in 150 s";
-  std::ifstream in(summary);
-  std::stringstream text;
-  text << in.rdbuf();
-  nlohmann::json result = nlohmann::json::parse(text.str(), nullptr, false);
-  if (result.is_discarded()) {
-    std::string log;
-    for (const auto& line : launch.AllLines()) log += line + "\n";
-    ADD_FAILURE() << "no summary; the rig's output:\n" << log.substr(log.size() > 6000 ? log.size() - 6000 : 0);
+  auto document = ReadJsonFile(summary);
+  if (!document) {
+    ADD_FAILURE() << "no summary; the rig's output:\n" << Tail(launch.AllLines(), 6000);
     return nlohmann::json::object();
   }
+  nlohmann::json result = *document;
   std::printf("%s summary: %s\n", name.c_str(), result.dump().c_str());
   return result;
 }

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <thread>
 #include <vector>
 
@@ -68,15 +69,18 @@ TEST(Tentaclectl, CalibrateGuidesStoresRejectsAndLoads) {
   // Started 5.5 s in, tentaclectl asks within about a second: rest (2.5 s) ends before the
   // contraction at 10 s, and the 3 s contraction phase overlaps it by 1.5 s or more.
   SleepUntilNs(t0_ns + 5'500'000'000);
-  ChildProcess good(BinPath("tentaclectl"),
-                    {"calibrate", "--user", "ada", "--rest-s", "2.5", "--contraction-s", "3",
-                     "--yes", "--domain", "73"},
-                    {}, dir + "/good.stderr");
-  const auto good_status = good.Wait(milliseconds(30000));
-  const std::string good_out = Joined(good);
-  std::printf("tentaclectl calibrate (accepted):\n%s\n", good_out.c_str());
-  ASSERT_TRUE(good_status.has_value());
-  EXPECT_EQ(*good_status, 0) << good_out;
+  auto calibrate = [&](const std::string& user, const std::string& what) {
+    ChildProcess tool(BinPath("tentaclectl"),
+                      {"calibrate", "--user", user, "--rest-s", "2.5", "--contraction-s", "3",
+                       "--yes", "--domain", "73"},
+                      {}, dir + "/" + user + ".stderr");
+    const auto status = tool.Wait(milliseconds(30000));
+    const std::string out = Joined(tool);
+    std::printf("tentaclectl calibrate (%s):\n%s\n", what.c_str(), out.c_str());
+    return std::make_pair(status.value_or(-1), out);
+  };
+  const auto [good_status, good_out] = calibrate("ada", "accepted");
+  EXPECT_EQ(good_status, 0) << good_out;
   for (const char* text : {"1. Rest", "2. Then contract as hard as you can", "REST - relax",
                            "CONTRACT NOW", "Accepted: rest level"}) {
     EXPECT_NE(good_out.find(text), std::string::npos) << "missing '" << text << "'";
@@ -86,15 +90,8 @@ TEST(Tentaclectl, CalibrateGuidesStoresRejectsAndLoads) {
 
   // A second calibration (another user) during rest: no contraction, rejected with the reason.
   SleepUntilNs(t0_ns + 17'000'000'000);
-  ChildProcess bad(BinPath("tentaclectl"),
-                   {"calibrate", "--user", "bob", "--rest-s", "2.5", "--contraction-s", "3",
-                    "--yes", "--domain", "73"},
-                   {}, dir + "/bad.stderr");
-  const auto bad_status = bad.Wait(milliseconds(30000));
-  const std::string bad_out = Joined(bad);
-  std::printf("tentaclectl calibrate (no contraction):\n%s\n", bad_out.c_str());
-  ASSERT_TRUE(bad_status.has_value());
-  EXPECT_EQ(*bad_status, 1);
+  const auto [bad_status, bad_out] = calibrate("bob", "no contraction");
+  EXPECT_EQ(bad_status, 1);
   EXPECT_NE(bad_out.find("Rejected: "), std::string::npos) << bad_out;
   EXPECT_FALSE(std::filesystem::exists(dir + "/profiles/bob/channel0.txtpb"));
 

@@ -25,6 +25,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "json_file.h"
 #include "monitor_stream.h"
 #include "process.h"
 
@@ -251,11 +252,9 @@ TEST(ThreeHosts, GraspAcrossNamespacesThenTheBoardLinkIsCut) {
   // The session ends with the scenario; its summary shows the grasp made across the hosts.
   auto status = desktop.Wait(milliseconds(static_cast<int>((kScenarioS - kCutAtS + 30) * 1000)));
   ASSERT_TRUE(status.has_value()) << "the desktop's session did not end";
-  std::ifstream in(dir + "/summary.json");
-  std::stringstream text;
-  text << in.rdbuf();
-  const json summary = json::parse(text.str(), nullptr, false);
-  ASSERT_FALSE(summary.is_discarded()) << "no summary from the desktop";
+  const auto document = ReadJsonFile(dir + "/summary.json");
+  ASSERT_TRUE(document.has_value()) << "no summary from the desktop";
+  const json& summary = *document;
   std::printf("summary: %s\n", summary.dump().c_str());
   EXPECT_EQ(summary["calibration"], "accepted");
   EXPECT_EQ(summary["contact_detected"], true);

@@ -61,21 +61,30 @@ TEST(ScenarioFiles, EveryFileLoadsStrictlyAndIsValid) {
       EXPECT_TRUE(InUnitRange(end));
       EXPECT_LT(phase.channel(), channels);
     }
-    // The calibration comes first: rest, then MVC, with the durations the header gives.
-    EXPECT_GT(scenario.calibration_rest_s(), 0.0);
-    EXPECT_GT(scenario.calibration_mvc_s(), 0.0);
-    EXPECT_EQ(scenario.phases(0).label(), "rest");
-    EXPECT_DOUBLE_EQ(scenario.phases(0).duration_s(), scenario.calibration_rest_s());
-    EXPECT_EQ(scenario.phases(1).label(), "mvc");
-    EXPECT_DOUBLE_EQ(scenario.phases(1).duration_s(), scenario.calibration_mvc_s());
-    // Then the trial: something coils and something uncoils.
+    // A session calibrates first: rest, then MVC, with the durations the header gives. A trial
+    // without calibration (both durations 0: the session loads stored profiles) starts at once.
+    const bool calibrates =
+        scenario.calibration_rest_s() > 0.0 || scenario.calibration_mvc_s() > 0.0;
+    if (calibrates) {
+      EXPECT_GT(scenario.calibration_rest_s(), 0.0);
+      EXPECT_GT(scenario.calibration_mvc_s(), 0.0);
+      EXPECT_EQ(scenario.phases(0).label(), "rest");
+      EXPECT_DOUBLE_EQ(scenario.phases(0).duration_s(), scenario.calibration_rest_s());
+      EXPECT_EQ(scenario.phases(1).label(), "mvc");
+      EXPECT_DOUBLE_EQ(scenario.phases(1).duration_s(), scenario.calibration_mvc_s());
+    } else {
+      for (const auto& phase : scenario.phases()) EXPECT_NE(phase.label(), "mvc");
+    }
+    // Then the trial: something coils, and a whole session also uncoils.
     bool coils = false, uncoils = false;
     for (const auto& phase : scenario.phases()) {
       coils |= phase.label() == "coil";
       uncoils |= phase.label() == "uncoil";
     }
     EXPECT_TRUE(coils);
-    EXPECT_TRUE(uncoils);
+    if (calibrates) {
+      EXPECT_TRUE(uncoils);
+    }
     EXPECT_EQ(ValidateForPlant(scenario), "");
   }
 }
