@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <functional>
 #include <limits>
 #include <random>
@@ -508,7 +509,9 @@ TEST(ProfileStore, SaveAndLoadRoundTrip) {
   EXPECT_EQ(loaded.SerializeAsString(), saved.SerializeAsString());
   // Text format with a readable method name.
   std::ifstream in(path);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
   EXPECT_NE(text.find("user: \"ada\""), std::string::npos) << text;
   EXPECT_NE(text.find("method: MVC"), std::string::npos) << text;
 }
