@@ -54,6 +54,11 @@ function(tentacle_cc_test)
     # ~RTPSWriter, not in our code); keep every other ASan check on.
     set_tests_properties(${ARG_NAME} PROPERTIES ENVIRONMENT "ASAN_OPTIONS=new_delete_type_mismatch=0")
   endif()
+  if(TENTACLE_SANITIZE_THREAD)
+    # Reports from inside the uninstrumented libfastrtps only (tests/tsan-suppressions.txt).
+    set_tests_properties(${ARG_NAME} PROPERTIES ENVIRONMENT
+        "TSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/tsan-suppressions.txt")
+  endif()
   if(ARG_RUN_SERIAL)
     set_tests_properties(${ARG_NAME} PROPERTIES RUN_SERIAL TRUE)
   endif()

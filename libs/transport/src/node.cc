@@ -226,6 +226,9 @@ class WindowMetric final : public LatencyMetric {
     ++total_;
   }
   telemetry::MetricSnapshot Snapshot() {
+    // Reports may come from the health thread and from Node::MetricSnapshots() at once: the
+    // scratch copy is theirs in turn (Record() only waits for the copy, not the percentiles).
+    std::lock_guard<std::mutex> snapshot_lock(snapshot_mutex_);
     telemetry::MetricSnapshot snap;
     snap.name = name_;
     {
@@ -244,7 +247,8 @@ class WindowMetric final : public LatencyMetric {
 
  private:
   std::string name_;
-  std::mutex mutex_;
+  std::mutex mutex_;           // the window and the total
+  std::mutex snapshot_mutex_;  // scratch_
   telemetry::LatencyWindow window_;
   std::uint64_t total_ = 0;
   std::vector<double> scratch_;
