@@ -82,6 +82,7 @@ class ControlService {
                                           " channel(s) needed for the velocity_law mode");
     }
     maps_.resize(channels_.size());
+    map_users_.resize(channels_.size());
     if (!config.user().empty()) LoadUser(config.user());
 
     command_writer_ = node.CreateWriter<msg::VelocityCommand>(transport::topic::kVelocityCommand);
@@ -110,10 +111,12 @@ class ControlService {
       try {
         auto profile = store_.Load(user, channels_[i]);
         maps_[i] = calibration::ActivationMap::FromProfile(profile);
+        map_users_[i] = user;
         spdlog::info("loaded the profile of {} for channel {}: rest {:.1f}, reference {:.1f}",
                      user, channels_[i], profile.rest_level(), profile.reference_level());
       } catch (const std::exception& error) {
         maps_[i] = calibration::ActivationMap();
+        map_users_[i].clear();
         spdlog::warn("no usable profile of {} for channel {} ({}); calibrate first", user,
                      channels_[i], error.what());
         if (missing.empty()) {
@@ -164,17 +167,29 @@ class ControlService {
         calibrator_.Cancel();
         spdlog::info("calibration cancelled; the previous profile stays in use");
         break;
-      case msg::CALIBRATION_LOAD:
+      case msg::CALIBRATION_LOAD: {
+        const std::string requested = r.user().to_string();
         if (calibrator_.phase() == calibration::Phase::kRest ||
             calibrator_.phase() == calibration::Phase::kContraction) {
-          spdlog::info("calibration of {} cancelled: the profiles of {} are loaded instead",
-                       calibrator_.session().user, r.user().to_string());
+          // Refused, not cancelling the operator's calibration: one answer about the requested
+          // user, then the calibration's states go on.
+          const std::string running = state_user_;
+          spdlog::warn("request to load the profiles of {} refused: the calibration of {} is "
+                       "running",
+                       requested, running);
+          state_user_ = requested;
+          reason_ = "refused: the calibration of " + running + " is running";
+          PublishStateLocked();
+          state_user_ = running;
+          reason_.clear();
+          return;
         }
         // The answer is about the loaded user, not a calibration before it.
         calibrator_.Cancel();
-        state_user_ = r.user().to_string();
+        state_user_ = requested;
         reason_ = LoadUser(state_user_);
         break;
+      }
     }
     PublishStateLocked();
   }
@@ -235,6 +250,7 @@ class ControlService {
         for (std::size_t i = 0; i < channels_.size(); ++i) {
           if (channels_[i] == profile.channel()) {
             maps_[i] = calibration::ActivationMap::FromProfile(profile);
+            map_users_[i] = profile.user();
           }
         }
         user_ = profile.user();
@@ -278,8 +294,14 @@ class ControlService {
     s.rest_level(static_cast<float>(calibrator_.levels().rest_level));
     s.reference_level(static_cast<float>(calibrator_.levels().reference_level));
     s.reason(reason_.substr(0, 255));
-    s.ready(std::all_of(maps_.begin(), maps_.end(),
-                        [](const calibration::ActivationMap& m) { return m.calibrated(); }));
+    // Ready: every channel has a usable profile, all of the user the state is about (not one
+    // channel of a newly calibrated user and the other of the one before).
+    const std::string& about = state_user_.empty() ? user_ : state_user_;
+    bool ready = true;
+    for (std::size_t i = 0; i < maps_.size(); ++i) {
+      ready = ready && maps_[i].calibrated() && map_users_[i] == about;
+    }
+    s.ready(ready);
     state_writer_->Write(s);
   }
 
@@ -290,6 +312,7 @@ class ControlService {
   calibration::ProfileStore store_;
   std::vector<std::uint32_t> channels_;
   std::vector<calibration::ActivationMap> maps_;
+  std::vector<std::string> map_users_;  // whose profile each of maps_ is
   std::string state_user_;  // whom the published state is about: last calibration or LOAD
   std::string user_;
   std::string reason_;

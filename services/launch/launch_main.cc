@@ -3,6 +3,7 @@
 // (or when the manifest's session service ends, e.g. a scripted grasp).
 #include <unistd.h>
 
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -79,8 +80,18 @@ int main(int argc, char** argv) {
       } catch (const std::exception&) {
         used = 0;
       }
-      if (used != start_at_ns.size() || parsed <= 0) {
+      const bool digits_only =
+          !start_at_ns.empty() && std::isdigit(static_cast<unsigned char>(start_at_ns[0])) != 0;
+      if (used != start_at_ns.size() || parsed <= 0 || !digits_only) {
         spdlog::error("--start-at-ns: '{}' is not a positive integer of nanoseconds", start_at_ns);
+        return 2;
+      }
+      // A time zero more than a day away is a unit mistake (seconds, milliseconds), not a plan.
+      constexpr std::int64_t kDayNs = 86'400'000'000'000;
+      if (parsed < now_ns - kDayNs || parsed > now_ns + kDayNs) {
+        spdlog::error("--start-at-ns: {} is more than a day from now ({} ns since the epoch); "
+                      "give CLOCK_REALTIME in nanoseconds",
+                      start_at_ns, now_ns);
         return 2;
       }
       start_ns = parsed;

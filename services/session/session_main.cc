@@ -196,9 +196,6 @@ int main(int argc, char** argv) {
         [&](const msg::Health& h, const transport::ReceiveInfo&) {
           auto report = transport::FromHealthMsg(h);
           std::lock_guard<std::mutex> lock(rec.mutex);
-          if (rec.steady && rec.health_start.count(report.process) == 0) {
-            rec.health_start[report.process] = report;
-          }
           rec.health_now[report.process] = std::move(report);
         },
         quiet);
@@ -262,12 +259,18 @@ int main(int argc, char** argv) {
       msg::CalibrationRequest request;
       request.command(msg::CALIBRATION_LOAD);
       request.user(user);
-      request_writer->Write(request);
+      // Asked again every second until control answers ready (a request may arrive while
+      // control is still busy starting), for at most 5 s.
       const auto load_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+      auto next_request = std::chrono::steady_clock::now();
       while (!app.StopRequested() && std::chrono::steady_clock::now() < load_deadline) {
         {
           std::lock_guard<std::mutex> lock(rec.mutex);
           if (rec.profile_ready) break;
+        }
+        if (std::chrono::steady_clock::now() >= next_request) {
+          request_writer->Write(request);
+          next_request += std::chrono::seconds(1);
         }
         app.WaitFor(std::chrono::milliseconds(20));
       }
@@ -301,8 +304,13 @@ int main(int argc, char** argv) {
         t0_ns + static_cast<std::int64_t>((channels * (rest_s + mvc_s) + 1.0) * 1e9);
     sleep_until_ns(steady_ns);
     {
+      // The counts at this moment are each process's last report (at most one report period
+      // old): what happens after it counts as steady state, so nothing in steady state is
+      // missed. A process reporting for the first time later (or again with a new pid) counts
+      // from zero.
       std::lock_guard<std::mutex> lock(rec.mutex);
       rec.steady = true;
+      rec.health_start = rec.health_now;
     }
     sleep_until_ns(end_ns);
     if (app.StopRequested()) return 130;

@@ -79,9 +79,10 @@ int Load(transport::Node& node, const std::string& user) {
   auto link = Connect(node, box);
   if (!link) return 1;
   auto& writer = link->writer;
-  // The state control published before (transient local) arrives first; the answer is newer.
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // The state control published before (transient local) arrives right after matching; the
+  // answer is the one after it. (A control that never published has no state to deliver.)
   std::unique_lock<std::mutex> lock(box.mutex);
+  box.changed.wait_for(lock, std::chrono::seconds(1), [&] { return box.version > 0; });
   const std::uint64_t before = box.version;
   lock.unlock();
   msg::CalibrationRequest request;

@@ -53,7 +53,8 @@ std::string FindIp() {
   return "";
 }
 
-// Runs `ip ARGS...` to the end; returns its exit status and the reason on failure.
+// Runs `ip ARGS...` to the end; returns its exit status and what it printed (stdout, then
+// stderr, which names the reason of a failure).
 struct IpResult {
   int status = -1;
   std::string output;
@@ -63,10 +64,11 @@ IpResult Ip(const std::string& ip, const std::vector<std::string>& args, const s
   ChildProcess child(ip, args, {}, log);
   IpResult result;
   result.status = child.Wait(milliseconds(10000)).value_or(-1);
+  for (const auto& line : child.AllLines()) result.output += line + "\n";  // stdout
   std::ifstream in(log);
   std::stringstream text;
   text << in.rdbuf();
-  result.output = text.str();
+  result.output += text.str();  // stderr
   return result;
 }
 
@@ -82,6 +84,22 @@ class Hosts {
   }
 
   std::string Ns(const std::string& host) const { return prefix_ + host; }
+
+  // Deletes the namespaces an earlier run of this test left behind when it was killed (ctest's
+  // timeout sends SIGKILL, so no destructor ran): tnt<pid>-* whose process is gone.
+  void SweepStale() {
+    const IpResult list = Ip(ip_, {"netns", "list"}, dir_ + "/ip-list.log");
+    std::istringstream lines(list.output);
+    std::string line;
+    while (std::getline(lines, line)) {
+      const std::string name = line.substr(0, line.find(' '));
+      if (name.rfind("tnt", 0) != 0 || name.find('-') == std::string::npos) continue;
+      const std::string pid = name.substr(3, name.find('-') - 3);
+      if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+      if (std::filesystem::exists("/proc/" + pid)) continue;
+      Ip(ip_, {"netns", "del", name}, dir_ + "/ip-del.log");
+    }
+  }
 
   // Creates everything; returns the first failure, or "" when the hosts are up.
   std::string Create() {
@@ -163,8 +181,14 @@ TEST(ThreeHosts, GraspAcrossNamespacesThenTheBoardLinkIsCut) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   Hosts hosts(ip, dir);
+  hosts.SweepStale();
   if (std::string why = hosts.Create(); !why.empty()) {
-    GTEST_SKIP() << "network namespaces cannot be made here: " << why;
+    // Only a refusal by the system is a reason to skip; anything else is a failure.
+    if (why.find("Operation not permitted") != std::string::npos ||
+        why.find("Permission denied") != std::string::npos) {
+      GTEST_SKIP() << "network namespaces cannot be made here: " << why;
+    }
+    FAIL() << "setting up the namespaces failed: " << why;
   }
 
   const std::string source = TENTACLE_SOURCE_DIR;
@@ -205,9 +229,10 @@ TEST(ThreeHosts, GraspAcrossNamespacesThenTheBoardLinkIsCut) {
       milliseconds(40000));
   ASSERT_TRUE(all_up.has_value()) << "the desktop never saw the services of all three hosts";
 
-  // Just before the cut: sensing's envelope reaches control on the desktop.
+  // Just before the cut: sensing's envelope reaches control on the desktop (the newest report,
+  // at most one report period old).
   const std::int64_t cut_at_ns = t0_ns + static_cast<std::int64_t>(kCutAtS * 1e9);
-  while (RealtimeNs() < cut_at_ns - 1'500'000'000) std::this_thread::sleep_for(milliseconds(50));
+  while (RealtimeNs() < cut_at_ns - 100'000'000) std::this_thread::sleep_for(milliseconds(20));
   auto before = monitor.Latest();
   ASSERT_TRUE(before.has_value());
   const json* envelope = FindEndpoint(*before, "control", "tentacle/emg/envelope", "reader");

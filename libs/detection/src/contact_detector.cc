@@ -178,6 +178,11 @@ double ContactDetector::Despike(double current_ma) noexcept {
 }
 
 void ContactDetector::StartMotion(int direction, double t_s) noexcept {
+  // The velocity's slope is kept directed like the current's; a new sign turns it over, so its
+  // derivative does not see a jump that is only the change of sign.
+  const double old_sign = config_.directional && direction_ < 0 ? -1.0 : 1.0;
+  const double new_sign = config_.directional && direction < 0 ? -1.0 : 1.0;
+  if (old_sign != new_sign) dv_ = -dv_;
   EndMotion();
   direction_ = direction;
   motion_start_s_ = t_s;
@@ -206,47 +211,88 @@ void ContactDetector::StepVelocity(double velocity_rad_s, double sign) noexcept 
   filtered_velocity_ = filtered;
 }
 
-void ContactDetector::FitMotion(std::size_t n) noexcept {
-  // Least squares of the slope on the velocity's slope and its derivative, centred (the
-  // constant is the residual's mean, which mu takes).
+namespace {
+
+struct MotionFit {
+  double beta = 0.0;   // per unit of the velocity's slope
+  double gamma = 0.0;  // per unit of its derivative
+};
+
+// Least squares of y on v and a over [first, last), centred (the constant is the residual's
+// mean, which mu takes).
+MotionFit FitRange(const std::vector<double>& y, const std::vector<double>& v,
+                   const std::vector<double>& a, std::size_t first, std::size_t last) {
   double mean_y = 0.0, mean_v = 0.0, mean_a = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    mean_y += baseline_[i];
-    mean_v += baseline_dv_[i];
-    mean_a += baseline_da_[i];
+  for (std::size_t i = first; i < last; ++i) {
+    mean_y += y[i];
+    mean_v += v[i];
+    mean_a += a[i];
   }
-  const auto count = static_cast<double>(n);
+  const auto count = static_cast<double>(last - first);
   mean_y /= count;
   mean_v /= count;
   mean_a /= count;
   double svv = 0.0, saa = 0.0, sva = 0.0, svy = 0.0, say = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double y = baseline_[i] - mean_y;
-    const double v = baseline_dv_[i] - mean_v;
-    const double a = baseline_da_[i] - mean_a;
-    svv += v * v;
-    saa += a * a;
-    sva += v * a;
-    svy += v * y;
-    say += a * y;
+  for (std::size_t i = first; i < last; ++i) {
+    const double dy = y[i] - mean_y;
+    const double dv = v[i] - mean_v;
+    const double da = a[i] - mean_a;
+    svv += dv * dv;
+    saa += da * da;
+    sva += dv * da;
+    svy += dv * dy;
+    say += da * dy;
   }
-  double syy = 0.0;
-  for (std::size_t i = 0; i < n; ++i) syy += (baseline_[i] - mean_y) * (baseline_[i] - mean_y);
+  MotionFit fit;
   const double det = svv * saa - sva * sva;
-  double beta = 0.0, gamma = 0.0;
   if (det > 1e-9 * svv * saa && det > 0.0) {
-    beta = (saa * svy - sva * say) / det;
-    gamma = (svv * say - sva * svy) / det;
+    fit.beta = (saa * svy - sva * say) / det;
+    fit.gamma = (svv * say - sva * svy) / det;
   } else if (svv > 0.0) {
-    beta = svy / svv;
+    fit.beta = svy / svv;
   }
-  // Keep the fit only when the motion explains a real part of the slope's variance. At a steady
-  // speed the regressors hold only the filter's fading start transient, and a fit to noise would
-  // give huge, meaningless gains.
-  const double explained = beta * svy + gamma * say;  // regression sum of squares
-  const bool meaningful = syy > 0.0 && explained >= kMinExplainedVariance * syy;
-  velocity_gain_ = meaningful ? beta : 0.0;
-  acceleration_gain_ = meaningful ? gamma : 0.0;
+  return fit;
+}
+
+// Share of the variance of y over [first, last) that is left after taking out `fit`.
+double ResidualShare(const std::vector<double>& y, const std::vector<double>& v,
+                     const std::vector<double>& a, std::size_t first, std::size_t last,
+                     const MotionFit& fit) {
+  const auto count = static_cast<double>(last - first);
+  double mean_y = 0.0, mean_r = 0.0;
+  for (std::size_t i = first; i < last; ++i) {
+    mean_y += y[i];
+    mean_r += y[i] - fit.beta * v[i] - fit.gamma * a[i];
+  }
+  mean_y /= count;
+  mean_r /= count;
+  double syy = 0.0, srr = 0.0;
+  for (std::size_t i = first; i < last; ++i) {
+    const double r = y[i] - fit.beta * v[i] - fit.gamma * a[i] - mean_r;
+    syy += (y[i] - mean_y) * (y[i] - mean_y);
+    srr += r * r;
+  }
+  return syy > 0.0 ? srr / syy : 1.0;
+}
+
+}  // namespace
+
+void ContactDetector::FitMotion(std::size_t n) noexcept {
+  // The fit is kept only when it holds out of sample: fitted on each half of the window, it
+  // must take at least kMinExplainedVariance of the slope's variance out of the other half.
+  // The window holds few independent values (the slope is low-passed), and a fit to noise would
+  // look good in sample, shrink sigma and arm a threshold the next noise crosses; at a steady
+  // speed the regressors hold only the filter's fading start transient.
+  const std::size_t half = n / 2;
+  const MotionFit early = FitRange(baseline_, baseline_dv_, baseline_da_, 0, half);
+  const MotionFit late = FitRange(baseline_, baseline_dv_, baseline_da_, half, n);
+  const double keep = 1.0 - kMinExplainedVariance;
+  const bool holds =
+      ResidualShare(baseline_, baseline_dv_, baseline_da_, half, n, early) <= keep &&
+      ResidualShare(baseline_, baseline_dv_, baseline_da_, 0, half, late) <= keep;
+  const MotionFit fit = holds ? FitRange(baseline_, baseline_dv_, baseline_da_, 0, n) : MotionFit{};
+  velocity_gain_ = fit.beta;
+  acceleration_gain_ = fit.gamma;
   for (std::size_t i = 0; i < n; ++i) {
     baseline_[i] -= velocity_gain_ * baseline_dv_[i] + acceleration_gain_ * baseline_da_[i];
   }
@@ -281,7 +327,9 @@ void ContactDetector::FinishBaseline() noexcept {
     for (std::size_t i = 0; i < n; ++i) {
       sum_sq += (baseline_[i] - center) * (baseline_[i] - center);
     }
-    sigma = std::sqrt(sum_sq / static_cast<double>(n - 1));
+    // Degrees of freedom: one for the mean, two more when the motion fit was kept.
+    const bool fitted = velocity_gain_ != 0.0 || acceleration_gain_ != 0.0;
+    sigma = std::sqrt(sum_sq / static_cast<double>(n - (fitted ? 3 : 1)));
   }
   mean_ma_s_ = center;
   std_ma_s_ = std::max(sigma, config_.min_sigma_ma_s);

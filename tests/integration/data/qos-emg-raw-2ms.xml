@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-  transport_multiprocess_test: tentacle/emg/raw under a 2 ms deadline (the table has 10 ms), so a
+  transport_multiprocess_test: tentacle/emg/raw under a 2 ms deadline (the table has 20 ms), so a
   100 ms pause is 50 missed periods, and the XML override is exercised across processes.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">

@@ -69,8 +69,8 @@ inline constexpr int kMaxMedianSamples = 7;
 inline constexpr int kMinBaselineSamples = 10;
 /// Most samples for the baseline or the settling time (bounds the buffer and the counters).
 inline constexpr int kMaxWindowSamples = 1 << 20;
-/// Motion compensation keeps its fit only when it explains at least this share of the baseline
-/// slope's variance (at a steady speed there is nothing to fit).
+/// Motion compensation keeps its fit only when, fitted on either half of the baseline window,
+/// it takes at least this share of the slope's variance out of the other half.
 inline constexpr double kMinExplainedVariance = 0.2;
 /// Scale from the median absolute deviation to sigma for normally distributed data.
 inline constexpr double kMadToSigma = 1.4826;
