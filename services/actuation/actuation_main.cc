@@ -316,6 +316,15 @@ class ActuationService {
       samples_[i].input_voltage_v(static_cast<float>(dxl::xm430::VoltageV(dxl::GetU16(block))));
       samples_[i].temperature_c(block[2]);
       samples_[i].hardware_error(pair_->HardwareError(states[i].id));
+      // A stall of this process longer than the bus watchdog stopped the servo, which now
+      // ignores every goal until the watchdog is cleared, silently: goals go out by Sync Write,
+      // which has no reply. This process is running again, so re-arm it; the command gate still
+      // lets only fresh commands through.
+      if (config_.bus_watchdog_ms() > 0 && pair_->WatchdogTripped(states[i].id)) {
+        spdlog::warn("ID {}: the bus watchdog tripped (no instruction for over {} ms); re-armed",
+                     states[i].id, config_.bus_watchdog_ms());
+        pair_->ClearWatchdog();
+      }
     } catch (const dxl::BusError& error) {
       spdlog::warn("slow read of ID {}: {}", states[i].id, error.what());
     }

@@ -27,6 +27,8 @@ using std::chrono::milliseconds;
 struct Watch {
   std::mutex mutex;
   float goal = 0.0F;
+  float present = 0.0F;  // the servo's present velocity
+  float rotation = 0.0F;
   std::uint8_t reason = 0;
   std::int64_t stop_time_ns = 0;   // first MotorState with a zero goal after motion
   std::int64_t move_time_ns = 0;   // newest MotorState with a nonzero goal
@@ -58,6 +60,8 @@ TEST(ActuationSafety, KillingControlStopsTheMotorsAndRestartResumes) {
         if (m.motor_id() != 1) return;
         std::lock_guard<std::mutex> lock(watch.mutex);
         watch.goal = m.goal_velocity_rad_s();
+        watch.present = m.velocity_rad_s();
+        watch.rotation = m.rotation_deg();
         watch.reason = m.stop_reason();
         if (m.goal_velocity_rad_s() != 0.0F) {
           watch.moving = true;
@@ -123,6 +127,33 @@ TEST(ActuationSafety, KillingControlStopsTheMotorsAndRestartResumes) {
       BinPath("tentacle-demo-commander"),
       std::vector<std::string>{"--domain", "66", "--velocity", "1.0", "--log-level", "warn"});
   EXPECT_TRUE(wait_until(moving_now, milliseconds(10000))) << "the loop did not resume";
+
+  // Actuation stalled for longer than the servos' 100 ms bus watchdog (SIGSTOP): the servos stop
+  // by themselves and ignore goals until the watchdog is cleared; once actuation runs again it
+  // must notice and re-arm it, so the tentacle moves again, not just the goal on the bus.
+  auto turning = [&] {
+    std::lock_guard<std::mutex> lock(watch.mutex);
+    return watch.present > 0.5F;
+  };
+  ASSERT_TRUE(wait_until(turning, milliseconds(5000))) << "the servo does not turn";
+  ASSERT_TRUE(actuation.Signal(SIGSTOP));
+  std::this_thread::sleep_for(milliseconds(300));
+  ASSERT_TRUE(actuation.Signal(SIGCONT));
+  EXPECT_TRUE(sim.WaitForLine(
+      [](const std::string& l) { return l.find("\"watchdog\"") != std::string::npos; },
+      milliseconds(3000)))
+      << "the simulated servo's bus watchdog did not trip";
+  const float rotation_after_stall = [&] {
+    std::lock_guard<std::mutex> lock(watch.mutex);
+    return watch.rotation;
+  }();
+  EXPECT_TRUE(wait_until(
+      [&] {
+        std::lock_guard<std::mutex> lock(watch.mutex);
+        return watch.present > 0.5F && watch.rotation > rotation_after_stall + 5.0F;
+      },
+      milliseconds(3000)))
+      << "after the watchdog trip the servos never turned again";
   control->Stop();
   EXPECT_EQ(actuation.Stop(), 0);
 }

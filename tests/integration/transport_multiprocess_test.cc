@@ -102,10 +102,12 @@ TEST(TransportMultiprocess, PauseCountsMissesAndKillShowsGone) {
   const auto expected = static_cast<std::uint64_t>(pause_ms / 2.0);
   std::printf("pause seen by the test: %.1f ms, i.e. %llu periods of 2 ms\n", pause_ms,
               static_cast<unsigned long long>(expected));
+  // (A 2 ms deadline is below what this kind of machine keeps, docs/transport.md: the window
+  // around the pause can gather a few tens of jitter misses on its own; one CI run saw 26.)
   EXPECT_GE(pause_sub, 45u);
-  EXPECT_LE(pause_sub, expected + 20u + 2 * control_sub);
+  EXPECT_LE(pause_sub, expected + 40u + 2 * control_sub);
   EXPECT_GE(pause_pub, 45u);
-  EXPECT_LE(pause_pub, expected + 20u + 2 * control_pub);
+  EXPECT_LE(pause_pub, expected + 40u + 2 * control_pub);
   // The monitor's JSON carries the figures the processes measured: the same object checked.
   EXPECT_EQ((*FindProcess(after_pause, "demo-source"))["state"], "alive");
 

@@ -80,6 +80,12 @@ std::uint8_t Xm430Pair::HardwareError(std::uint8_t id) {
   return value;
 }
 
+bool Xm430Pair::WatchdogTripped(std::uint8_t id) {
+  std::uint8_t value = 0;
+  bus_.Read(id, xm430::kBusWatchdog.address, 1, &value);
+  return value == 0xFF;  // -1
+}
+
 void Xm430Pair::ClearWatchdog() {
   for (std::uint8_t id : options_.ids) {
     bus_.Write1(id, xm430::kBusWatchdog.address, 0);

@@ -47,6 +47,9 @@ class Xm430Pair {
   std::uint8_t HardwareError(std::uint8_t id);
   /// Clears a bus-watchdog trip (Bus Watchdog = 0, then the configured value again).
   void ClearWatchdog();
+  /// Whether the servo's bus watchdog has tripped (Bus Watchdog reads -1): it then ignores goal
+  /// values (a Sync Write gets no reply to say so) until ClearWatchdog().
+  bool WatchdogTripped(std::uint8_t id);
   /// Zero velocity and torque off on both, ignoring errors (the safe stop).
   void SafeStop() noexcept;
 
