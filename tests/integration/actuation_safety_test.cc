@@ -93,7 +93,15 @@ TEST(ActuationSafety, KillingControlStopsTheMotorsAndRestartResumes) {
   const std::int64_t kill_ns = transport::RealtimeNs();
   ASSERT_TRUE(control->Signal(SIGKILL));
   ASSERT_TRUE(wait_until([&] { return !moving_now(); }, milliseconds(2000)))
-      << "the motors kept moving after control died";
+      << "the motors kept moving after control died: "
+      << [&] {
+           // Whether actuation went on writing nonzero goals or stopped publishing altogether.
+           std::lock_guard<std::mutex> lock(watch.mutex);
+           return "newest nonzero goal written " +
+                  std::to_string(static_cast<double>(watch.move_time_ns - kill_ns) / 1e6) +
+                  " ms after the kill, goal " + std::to_string(watch.goal) + ", stop reason " +
+                  std::to_string(watch.reason);
+         }();
   std::int64_t stop_ns = 0;
   std::uint8_t reason = 0;
   {
