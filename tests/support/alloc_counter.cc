@@ -88,3 +88,16 @@ void operator delete(void* memory, std::align_val_t, const std::nothrow_t&) noex
 void operator delete[](void* memory, std::align_val_t, const std::nothrow_t&) noexcept {
   std::free(memory);
 }
+
+namespace tentacle::testing {
+
+std::size_t AllocationsOfAProbe() {
+  const AllocationCounter counter;
+  // Through a volatile pointer, so the new/delete pair is not optimised away.
+  int* volatile probe = new int(static_cast<int>(AllocationCount()));
+  const std::size_t seen = counter.count();
+  delete probe;
+  return seen;
+}
+
+}  // namespace tentacle::testing

@@ -28,4 +28,9 @@ class AllocationCounter {
   std::size_t start_;
 };
 
+/// The control: allocates one object through the global operator new (in a way the compiler
+/// cannot elide) and returns how many allocations the counter saw, so a test can show the
+/// replacements are linked into its binary before it trusts a zero.
+std::size_t AllocationsOfAProbe();
+
 }  // namespace tentacle::testing

@@ -14,13 +14,8 @@ namespace tentacle::board {
 namespace {
 
 TEST(CountingAllocator, SeesAnAllocation) {
-  // The counter works, so the zeros below mean something.
-  const tentacle::testing::AllocationCounter counter;
-  auto* text = new std::string(std::to_string(tentacle::testing::AllocationCount()) +
-                               " allocations so far, and counting");
-  const std::size_t allocations = counter.count();
-  delete text;
-  EXPECT_GE(allocations, 1u);
+  // The counter works in this binary, so the zeros below mean something.
+  EXPECT_GE(tentacle::testing::AllocationsOfAProbe(), 1u);
 }
 
 TEST(BoardAlloc, DecoderAllocatesNothingPerFrame) {

@@ -22,14 +22,9 @@ using testing::AllocationCounter;
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
-// Keeps an allocation observable so the compiler cannot elide it.
-void* volatile g_sink = nullptr;
-
 TEST(HotPathAllocations, CounterSeesAnAllocation) {
-  AllocationCounter counter;
-  std::vector<int> values(100);
-  g_sink = values.data();
-  EXPECT_GE(counter.count(), 1u);  // the counter works, so a 0 below means something
+  // The counter works in this binary, so a 0 below means something.
+  EXPECT_GE(testing::AllocationsOfAProbe(), 1u);
 }
 
 calibration::CalibrationSession Session(calibration::Method method) {

@@ -20,13 +20,8 @@ namespace {
 namespace xm = dynamixel::xm430;
 
 TEST(CountingAllocator, SeesAnAllocation) {
-  // The counter works, so the zero below means something.
-  const tentacle::testing::AllocationCounter counter;
-  auto* text = new std::string(std::to_string(tentacle::testing::AllocationCount()) +
-                               " allocations so far, and counting");
-  const std::size_t allocations = counter.count();
-  delete text;
-  EXPECT_GE(allocations, 1u);
+  // The counter works in this binary, so the zeros below mean something.
+  EXPECT_GE(tentacle::testing::AllocationsOfAProbe(), 1u);
 }
 
 TEST(NoAllocation, PacketsAndStepsAllocateNothing) {

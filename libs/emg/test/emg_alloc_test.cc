@@ -32,13 +32,8 @@ std::vector<double> Input(std::size_t n) {
 }
 
 TEST(CountingAllocator, SeesAnAllocation) {
-  // The counter works, so the zero below means something.
-  const testing::AllocationCounter counter;
-  auto* text = new std::string(std::to_string(testing::AllocationCount()) +
-                               " allocations so far, and counting");
-  const std::size_t allocations = counter.count();
-  delete text;
-  EXPECT_GE(allocations, 1u);
+  // The counter works in this binary, so the zeros below mean something.
+  EXPECT_GE(testing::AllocationsOfAProbe(), 1u);
 }
 
 TEST(EmgChainAllocation, ProcessNeverAllocates) {
