@@ -187,7 +187,7 @@ const char* DecodeIssueName(DecodeIssue issue) {
   return "?";
 }
 
-std::size_t Decoder::Feed(const std::uint8_t* data, std::size_t size) {
+std::size_t FrameBuffer::Feed(const std::uint8_t* data, std::size_t size) {
   const std::size_t room = buffer_.size() - size_;
   const std::size_t taken = size < room ? size : room;
   std::memcpy(buffer_.data() + size_, data, taken);
@@ -195,7 +195,7 @@ std::size_t Decoder::Feed(const std::uint8_t* data, std::size_t size) {
   return taken;
 }
 
-void Decoder::Drop(std::size_t count) {
+void FrameBuffer::Drop(std::size_t count) {
   if (count >= size_) {
     size_ = 0;
     return;
@@ -204,63 +204,57 @@ void Decoder::Drop(std::size_t count) {
   size_ -= count;
 }
 
+std::size_t FrameBuffer::SkipToHeader() {
+  std::size_t start = 0;
+  for (; start + 4 <= size_; ++start) {
+    if (buffer_[start] == 0xFF && buffer_[start + 1] == 0xFF && buffer_[start + 2] == 0xFD &&
+        buffer_[start + 3] == 0x00) {
+      Drop(start);
+      return start;
+    }
+  }
+  // No header: keep what may be its beginning (FF, FF FF or FF FF FD at the end).
+  static constexpr std::uint8_t kHeader[3] = {0xFF, 0xFF, 0xFD};
+  std::size_t keep = size_ < 3 ? size_ : 3;
+  while (keep > 0 && std::memcmp(buffer_.data() + size_ - keep, kHeader, keep) != 0) --keep;
+  const std::size_t dropped = size_ - keep;
+  Drop(dropped);
+  return dropped;
+}
+
 bool Decoder::Next(Packet& packet) {
   while (true) {
-    // Find a header FF FF FD 00 (FF FF FD FD is stuffing inside a packet, not a header).
-    std::size_t start = 0;
-    bool found = false;
-    for (; start + 4 <= size_; ++start) {
-      if (buffer_[start] == 0xFF && buffer_[start + 1] == 0xFF && buffer_[start + 2] == 0xFD &&
-          buffer_[start + 3] == 0x00) {
-        found = true;
-        break;
-      }
-    }
-    if (!found) {
-      // Keep a possible partial header at the end.
-      std::size_t keep = 0;
-      while (keep < 3 && keep < size_ && buffer_[size_ - 1 - keep] != 0x00 &&
-             (buffer_[size_ - 1 - keep] == 0xFF || buffer_[size_ - 1 - keep] == 0xFD)) {
-        ++keep;
-      }
-      if (size_ > keep) {
-        garbage_bytes_ += size_ - keep;
-        last_issue_ = DecodeIssue::kGarbage;
-        Drop(size_ - keep);
-      }
-      return false;
-    }
-    if (start > 0) {
-      garbage_bytes_ += start;
+    const std::size_t garbage = buffer_.SkipToHeader();
+    if (garbage > 0) {
+      garbage_bytes_ += garbage;
       last_issue_ = DecodeIssue::kGarbage;
-      Drop(start);
     }
-    if (size_ < 7) return false;
+    if (buffer_.size() < 7) return false;
     const std::uint8_t id = buffer_[4];
     if (id == 0xFD || id == 0xFF) {
       ++bad_ids_;
       last_issue_ = DecodeIssue::kBadId;
-      Drop(1);
+      buffer_.Drop(1);
       continue;
     }
-    const std::size_t length = GetU16(&buffer_[5]);
+    const std::size_t length = GetU16(buffer_.data() + 5);
     if (length < 3 || 7 + length > kMaxPacketSize) {
       ++length_errors_;
       last_issue_ = DecodeIssue::kBadLength;
-      Drop(1);
+      buffer_.Drop(1);
       continue;
     }
     const std::size_t total = 7 + length;
-    if (size_ < total) return false;
-    const std::uint16_t expected = GetU16(&buffer_[total - 2]);
+    if (buffer_.size() < total) return false;
+    const std::uint16_t expected = GetU16(buffer_.data() + total - 2);
     if (Crc16(buffer_.data(), total - 2) != expected) {
       ++crc_errors_;
       last_issue_ = DecodeIssue::kBadCrc;
-      Drop(1);  // the frame may have been a false header; rescan from the next byte
+      buffer_.Drop(1);  // the frame may have been a false header; rescan from the next byte
       continue;
     }
     // Unstuff the body (INST .. last param).
-    const std::uint8_t* body = &buffer_[7];
+    const std::uint8_t* body = buffer_.data() + 7;
     const std::size_t body_size = length - 2;
     std::array<std::uint8_t, kMaxPacketSize> plain{};
     std::size_t plain_size = 0;
@@ -279,7 +273,7 @@ bool Decoder::Next(Packet& packet) {
       if (plain_size < 2) {
         ++length_errors_;
         last_issue_ = DecodeIssue::kBadLength;
-        Drop(total);
+        buffer_.Drop(total);
         continue;
       }
       packet.error = plain[1];
@@ -291,27 +285,27 @@ bool Decoder::Next(Packet& packet) {
       std::memcpy(packet.params.data(), plain.data() + 1, packet.param_count);
     }
     ++packets_;
-    Drop(total);
+    buffer_.Drop(total);
     return true;
   }
 }
 
 void Decoder::Flush() {
-  if (size_ == 0) return;
-  bool header = size_ >= 2 && buffer_[0] == 0xFF && buffer_[1] == 0xFF;
+  if (buffer_.size() == 0) return;
+  bool header = buffer_.size() >= 2 && buffer_[0] == 0xFF && buffer_[1] == 0xFF;
   if (header) {
     ++truncated_;
     last_issue_ = DecodeIssue::kTruncated;
   } else {
-    garbage_bytes_ += size_;
+    garbage_bytes_ += buffer_.size();
     last_issue_ = DecodeIssue::kGarbage;
   }
-  size_ = 0;
+  buffer_.Clear();
   unstuffed_next_ = false;
 }
 
 void Decoder::Reset() {
-  size_ = 0;
+  buffer_.Clear();
   unstuffed_next_ = false;
   last_issue_ = DecodeIssue::kNone;
 }

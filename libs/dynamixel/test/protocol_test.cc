@@ -174,6 +174,37 @@ TEST(Decoder, ResynchronisesAfterGarbage) {
   EXPECT_EQ(decoder.last_issue(), DecodeIssue::kGarbage);
 }
 
+TEST(FrameBuffer, KeepsOnlyATrailingBeginningOfAHeader) {
+  // Each case: bytes fed, bytes SkipToHeader keeps.
+  const std::vector<std::pair<std::string, std::size_t>> cases = {
+      {"00 13 FF", 1},         {"42 FF FF", 2},   {"42 FF FF FD", 3}, {"42 FD", 0},
+      {"FF FF FD FD", 0},      {"FF FD FF", 1},   {"FF", 1},          {"", 0},
+      {"13 FF FF FD 00 01", 5}};
+  for (const auto& [text, kept] : cases) {
+    FrameBuffer buffer;
+    const auto bytes = Hex(text);
+    buffer.Feed(bytes.data(), bytes.size());
+    EXPECT_EQ(buffer.SkipToHeader(), bytes.size() - kept) << text;
+    ASSERT_EQ(buffer.size(), kept) << text;
+    for (std::size_t i = 0; i < kept; ++i) EXPECT_EQ(buffer[i], bytes[bytes.size() - kept + i]);
+  }
+}
+
+TEST(Decoder, HeaderSplitAfterGarbageAcrossFeeds) {
+  Decoder decoder;
+  PacketBuffer b;
+  EncodePing(3, b);
+  const auto first = Hex("AA FF FF FD");  // garbage, then the header's first three bytes
+  decoder.Feed(first.data(), first.size());
+  Packet p;
+  EXPECT_FALSE(decoder.Next(p));
+  EXPECT_EQ(decoder.garbage_bytes(), 1u);
+  EXPECT_EQ(decoder.buffered(), 3u);
+  decoder.Feed(b.data() + 3, b.size - 3);
+  ASSERT_TRUE(decoder.Next(p));
+  EXPECT_EQ(p.id, 3);
+}
+
 TEST(Decoder, DropsBadCrcAndFindsTheNextPacket) {
   Decoder decoder;
   PacketBuffer bad;

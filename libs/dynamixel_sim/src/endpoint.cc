@@ -20,75 +20,33 @@ std::uint8_t Byte(StatusError error) { return static_cast<std::uint8_t>(error); 
 // ---------------------------------------------------------------------------------------------
 // FrameReader
 
-std::size_t FrameReader::Feed(const std::uint8_t* data, std::size_t size) {
-  const std::size_t room = buffer_.size() - size_;
-  const std::size_t taken = size < room ? size : room;
-  std::memcpy(buffer_.data() + size_, data, taken);
-  size_ += taken;
-  return taken;
-}
-
-void FrameReader::Drop(std::size_t count) {
-  if (count >= size_) {
-    size_ = 0;
-    return;
-  }
-  std::memmove(buffer_.data(), buffer_.data() + count, size_ - count);
-  size_ -= count;
-}
-
 bool FrameReader::Next(Frame& frame, Packet& packet) {
   while (true) {
-    std::size_t start = 0;
-    bool found = false;
-    for (; start + 4 <= size_; ++start) {
-      if (buffer_[start] == 0xFF && buffer_[start + 1] == 0xFF && buffer_[start + 2] == 0xFD &&
-          buffer_[start + 3] == 0x00) {
-        found = true;
-        break;
-      }
-    }
-    if (!found) {
-      // Keep what may be the beginning of a header.
-      std::size_t keep = 0;
-      if (size_ >= 1 && buffer_[size_ - 1] == 0xFF) keep = 1;
-      if (size_ >= 2 && buffer_[size_ - 2] == 0xFF && buffer_[size_ - 1] == 0xFF) keep = 2;
-      if (size_ >= 3 && buffer_[size_ - 3] == 0xFF && buffer_[size_ - 2] == 0xFF &&
-          buffer_[size_ - 1] == 0xFD) {
-        keep = 3;
-      }
-      garbage_bytes_ += size_ - keep;
-      Drop(size_ - keep);
-      return false;
-    }
-    if (start > 0) {
-      garbage_bytes_ += start;
-      Drop(start);
-    }
-    if (size_ < 7) return false;
+    garbage_bytes_ += buffer_.SkipToHeader();
+    if (buffer_.size() < 7) return false;
     const std::uint8_t id = buffer_[4];
-    const std::size_t length = GetU16(&buffer_[5]);
+    const std::size_t length = GetU16(buffer_.data() + 5);
     if (id == 0xFD || id == 0xFF || length < 3 || 7 + length > dynamixel::kMaxPacketSize) {
       garbage_bytes_ += 1;
-      Drop(1);
+      buffer_.Drop(1);
       continue;
     }
     const std::size_t total = 7 + length;
-    if (size_ < total) return false;
+    if (buffer_.size() < total) return false;
     frame.id = id;
     frame.wire_bytes = total;
-    if (dynamixel::Crc16(buffer_.data(), total - 2) != GetU16(&buffer_[total - 2])) {
+    if (dynamixel::Crc16(buffer_.data(), total - 2) != GetU16(buffer_.data() + total - 2)) {
       // The servo has read LEN bytes and drops them all.
       ++bad_crc_frames_;
       frame.kind = Frame::Kind::kBadCrc;
-      Drop(total);
+      buffer_.Drop(total);
       return true;
     }
     // The library decoder unstuffs the frame it is given whole.
     decoder_.Reset();
     decoder_.Feed(buffer_.data(), total);
     const bool decoded = decoder_.Next(packet);
-    Drop(total);
+    buffer_.Drop(total);
     if (decoded) {
       frame.kind = Frame::Kind::kPacket;
       return true;

@@ -114,12 +114,34 @@ enum class DecodeIssue {
 };
 const char* DecodeIssueName(DecodeIssue issue);
 
+/// The receive buffer both ends of the bus cut frames from: bytes are fed as they arrive and
+/// dropped once handled; SkipToHeader() discards what cannot start a frame. Fixed size.
+class FrameBuffer {
+ public:
+  /// Appends bytes; returns how many were taken (the rest must be fed again once frames have
+  /// been dropped, if the buffer is full).
+  std::size_t Feed(const std::uint8_t* data, std::size_t size);
+  void Drop(std::size_t count);
+  void Clear() { size_ = 0; }
+  /// Drops every byte before the first header FF FF FD 00 (FF FF FD FD is stuffing inside a
+  /// packet, not a header); without a header, keeps only a trailing beginning of one. Returns
+  /// how many bytes were dropped.
+  std::size_t SkipToHeader();
+  const std::uint8_t* data() const { return buffer_.data(); }
+  std::size_t size() const { return size_; }
+  std::uint8_t operator[](std::size_t i) const { return buffer_[i]; }
+
+ private:
+  std::array<std::uint8_t, 2 * kMaxPacketSize> buffer_{};
+  std::size_t size_ = 0;
+};
+
 /// Streaming decoder: feed bytes as they arrive, take complete packets out. Fixed buffer.
 class Decoder {
  public:
   /// Appends received bytes (returns how many were taken; the rest must be fed again after
   /// Next() has consumed packets, if the buffer is full).
-  std::size_t Feed(const std::uint8_t* data, std::size_t size);
+  std::size_t Feed(const std::uint8_t* data, std::size_t size) { return buffer_.Feed(data, size); }
 
   /// Extracts the next packet into `packet`; false when no complete packet is buffered.
   /// Frames that fail a check are dropped and counted; the decoder resynchronises on the next
@@ -134,7 +156,7 @@ class Decoder {
   void Reset();
 
   DecodeIssue last_issue() const { return last_issue_; }
-  std::size_t buffered() const { return size_; }
+  std::size_t buffered() const { return buffer_.size(); }
   std::uint64_t packets() const { return packets_; }
   std::uint64_t garbage_bytes() const { return garbage_bytes_; }
   std::uint64_t crc_errors() const { return crc_errors_; }
@@ -143,9 +165,7 @@ class Decoder {
   std::uint64_t bad_ids() const { return bad_ids_; }
 
  private:
-  void Drop(std::size_t count);
-  std::array<std::uint8_t, 2 * kMaxPacketSize> buffer_{};
-  std::size_t size_ = 0;
+  FrameBuffer buffer_;
   bool unstuffed_next_ = false;
   DecodeIssue last_issue_ = DecodeIssue::kNone;
   std::uint64_t packets_ = 0, garbage_bytes_ = 0, crc_errors_ = 0, length_errors_ = 0,

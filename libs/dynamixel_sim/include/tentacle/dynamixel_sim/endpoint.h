@@ -28,16 +28,14 @@ struct Frame {
 class FrameReader {
  public:
   /// Appends received bytes; returns how many were taken (call Next() and feed the rest).
-  std::size_t Feed(const std::uint8_t* data, std::size_t size);
+  std::size_t Feed(const std::uint8_t* data, std::size_t size) { return buffer_.Feed(data, size); }
   /// The next complete frame; for Kind::kPacket `packet` holds the decoded instruction.
   bool Next(Frame& frame, dynamixel::Packet& packet);
   std::uint64_t garbage_bytes() const { return garbage_bytes_; }
   std::uint64_t bad_crc_frames() const { return bad_crc_frames_; }
 
  private:
-  void Drop(std::size_t count);
-  std::array<std::uint8_t, 2 * dynamixel::kMaxPacketSize> buffer_{};
-  std::size_t size_ = 0;
+  dynamixel::FrameBuffer buffer_;
   dynamixel::Decoder decoder_;
   std::uint64_t garbage_bytes_ = 0;
   std::uint64_t bad_crc_frames_ = 0;
