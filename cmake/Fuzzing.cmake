@@ -14,7 +14,7 @@
 #   Target `name_seed_corpus` writes the replay corpus as files into
 #   ${CMAKE_CURRENT_BINARY_DIR}/name_corpus, the starting corpus of a fuzzing run.
 # - Always, when tests are built and CORPUS_SRCS are given: GoogleTest `name_replay` (label unit)
-#   of SRCS + CORPUS_SRCS against the normal libraries.
+#   of SRCS + CORPUS_SRCS against the normal libraries and tests/support/fuzz_corpus.h.
 #
 # TENTACLE_FUZZ_EXTRA_DIRS (cache, default empty) names fuzz directories (relative to the source
 # root) that no CMakeLists adds yet, for trying one before its parent adds it; a target that is
@@ -130,7 +130,7 @@ function(tentacle_fuzz_target)
 
   if(TENTACLE_BUILD_TESTS AND ARG_CORPUS_SRCS)
     tentacle_cc_test(NAME ${ARG_NAME}_replay SRCS ${ARG_SRCS} ${ARG_CORPUS_SRCS}
-      DEPS ${ARG_DEPS} LABELS unit TIMEOUT 300)
+      DEPS ${ARG_DEPS} tentacle::fuzz_corpus LABELS unit TIMEOUT 300)
   endif()
 
   if(NOT TENTACLE_FUZZ OR NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

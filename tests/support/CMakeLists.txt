@@ -12,3 +12,10 @@ add_library(tentacle_alloc_counter OBJECT alloc_counter.cc)
 add_library(tentacle::alloc_counter ALIAS tentacle_alloc_counter)
 target_include_directories(tentacle_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(tentacle_alloc_counter PRIVATE ${TENTACLE_WARNINGS})
+
+# What the fuzz replay tests share (fuzz_corpus.h); cmake/Fuzzing.cmake links it into each one.
+add_library(tentacle_fuzz_corpus STATIC fuzz_corpus.cc)
+add_library(tentacle::fuzz_corpus ALIAS tentacle_fuzz_corpus)
+target_include_directories(tentacle_fuzz_corpus PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(tentacle_fuzz_corpus PRIVATE ${TENTACLE_WARNINGS})
+target_link_libraries(tentacle_fuzz_corpus PUBLIC GTest::gtest)

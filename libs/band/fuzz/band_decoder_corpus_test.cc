@@ -2,19 +2,17 @@
 // every message type, the same streams mutated (bit flips, cut, dropped, doubled and inserted
 // bytes), intact frames the decoder must refuse (right CRC, wrong content: a fuzzer rarely
 // forges a CRC), and garbage. With TENTACLE_FUZZ_CORPUS_OUT=DIR it also writes the corpus there as
-// the starting corpus of a fuzzing run (target band_decoder_fuzz_seed_corpus).
+// the starting corpus of a fuzzing run (target band_decoder_fuzz_seed_corpus). The checks and
+// the mutations are those of every replay test (tests/support/fuzz_corpus.h).
 #include <gtest/gtest.h>
 
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <map>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "fuzz_corpus.h"
 #include "tentacle/band/protocol.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
@@ -24,11 +22,9 @@ namespace {
 
 constexpr std::uint32_t kSeed = 0x7AC7;
 
-struct Input {
-  std::string kind;  // valid, mutated, refused, garbage
-  std::string bytes;
-  std::size_t frames = 0;  // valid inputs: frames it holds
-};
+// Kinds: valid (units = the frames it holds), mutated, refused, garbage.
+using Input = testing::CorpusInput;
+using testing::Mutate;
 
 std::string RandomFrame(std::mt19937& rng) {
   auto pick = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
@@ -68,34 +64,6 @@ std::string RandomFrame(std::mt19937& rng) {
   return std::string(frame.text());
 }
 
-std::string Mutate(std::string bytes, std::mt19937& rng) {
-  auto pick = [&](std::size_t lo, std::size_t hi) {
-    return std::uniform_int_distribution<std::size_t>(lo, hi)(rng);
-  };
-  const std::size_t edits = pick(1, 4);
-  for (std::size_t e = 0; e < edits && bytes.size() > 3; ++e) {
-    const std::size_t at = pick(2, bytes.size() - 1);  // keep the two config bytes
-    switch (pick(0, 4)) {
-      case 0:
-        bytes[at] = static_cast<char>(bytes[at] ^ (1 << pick(0, 7)));
-        break;
-      case 1:
-        bytes.resize(at);
-        break;
-      case 2:
-        bytes.erase(at, 1);
-        break;
-      case 3:
-        bytes.insert(at, 1, bytes[at]);
-        break;
-      default:
-        bytes.insert(at, 1, static_cast<char>(pick(0, 255)));
-        break;
-    }
-  }
-  return bytes;
-}
-
 std::vector<Input> MakeCorpus() {
   std::mt19937 rng(kSeed);
   auto config = [&] {
@@ -104,7 +72,7 @@ std::vector<Input> MakeCorpus() {
   std::vector<Input> corpus;
   for (int i = 0; i < 300; ++i) {
     Input input{"valid", config(), std::uniform_int_distribution<std::size_t>(1, 10)(rng)};
-    for (std::size_t f = 0; f < input.frames; ++f) input.bytes += RandomFrame(rng);
+    for (std::size_t f = 0; f < input.units; ++f) input.bytes += RandomFrame(rng);
     corpus.push_back(input);
   }
   for (int i = 0; i < 300; ++i) {
@@ -139,18 +107,8 @@ std::vector<Input> MakeCorpus() {
 }
 
 TEST(BandDecoderFuzzReplay, CorpusIsFixedAndHasEveryKind) {
-  const auto corpus = MakeCorpus();
-  const auto again = MakeCorpus();
-  ASSERT_EQ(corpus.size(), 818u);
-  std::map<std::string, int> kinds;
-  for (std::size_t i = 0; i < corpus.size(); ++i) {
-    ++kinds[corpus[i].kind];
-    ASSERT_EQ(corpus[i].bytes, again[i].bytes) << "the corpus must be reproducible, input " << i;
-  }
-  EXPECT_EQ(kinds["valid"], 300);
-  EXPECT_EQ(kinds["mutated"], 300);
-  EXPECT_EQ(kinds["refused"], 18);
-  EXPECT_EQ(kinds["garbage"], 200);
+  testing::ExpectReproducible(MakeCorpus, 818,
+                              {{"valid", 300}, {"mutated", 300}, {"refused", 18}, {"garbage", 200}});
 }
 
 TEST(BandDecoderFuzzReplay, ValidInputsHoldTheirFrames) {
@@ -164,30 +122,15 @@ TEST(BandDecoderFuzzReplay, ValidInputsHoldTheirFrames) {
       ASSERT_NE(result, Decoder::Result::kIssue) << input.bytes;
       if (result == Decoder::Result::kMessage) ++messages;
     }
-    EXPECT_EQ(messages, input.frames) << input.bytes;
+    EXPECT_EQ(messages, input.units) << input.bytes;
   }
 }
 
 TEST(BandDecoderFuzzReplay, EveryInputPassesTheFuzzEntry) {
-  for (const Input& input : MakeCorpus()) {
-    EXPECT_EQ(LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(input.bytes.data()),
-                                     input.bytes.size()),
-              0);
-  }
+  testing::ExpectEveryInputPasses(MakeCorpus(), LLVMFuzzerTestOneInput);
 }
 
-TEST(BandDecoderFuzzReplay, WritesTheCorpusWhenAsked) {
-  const char* out = std::getenv("TENTACLE_FUZZ_CORPUS_OUT");
-  if (out == nullptr) GTEST_SKIP() << "TENTACLE_FUZZ_CORPUS_OUT not set";
-  std::filesystem::create_directories(out);
-  const auto corpus = MakeCorpus();
-  for (std::size_t i = 0; i < corpus.size(); ++i) {
-    std::ofstream file(std::filesystem::path(out) / (corpus[i].kind + "-" + std::to_string(i)),
-                       std::ios::binary);
-    file.write(corpus[i].bytes.data(), static_cast<std::streamsize>(corpus[i].bytes.size()));
-    ASSERT_TRUE(file.good()) << out;
-  }
-}
+TEST(BandDecoderFuzzReplay, WritesTheCorpusWhenAsked) { testing::WriteCorpusIfAsked(MakeCorpus()); }
 
 }  // namespace
 }  // namespace tentacle::band

@@ -6,14 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <map>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "fuzz_corpus.h"
 #include "tentacle/dynamixel/protocol.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
@@ -23,11 +20,8 @@ namespace {
 
 constexpr std::uint32_t kSeed = 0xD1A2;
 
-struct Input {
-  std::string kind;  // valid, mutated, garbage
-  std::string bytes;
-  std::size_t packets = 0;  // valid inputs: packets it holds
-};
+// Kinds: valid (units = the packets it holds), mutated, garbage.
+using Input = testing::CorpusInput;
 
 std::string Bytes(const PacketBuffer& buffer) {
   return {reinterpret_cast<const char*>(buffer.data()), buffer.size};
@@ -104,37 +98,6 @@ std::string RandomPacket(std::mt19937& rng) {
   return Bytes(out);
 }
 
-std::string Mutate(std::string bytes, std::mt19937& rng) {
-  auto pick = [&](std::size_t lo, std::size_t hi) {
-    return std::uniform_int_distribution<std::size_t>(lo, hi)(rng);
-  };
-  const std::size_t edits = pick(1, 4);
-  for (std::size_t e = 0; e < edits && bytes.size() > 3; ++e) {
-    const std::size_t at = pick(2, bytes.size() - 1);  // keep the two control bytes
-    switch (pick(0, 5)) {
-      case 0:
-        bytes[at] = static_cast<char>(bytes[at] ^ (1 << pick(0, 7)));
-        break;
-      case 1:
-        bytes.resize(at);
-        break;
-      case 2:
-        bytes.erase(at, 1);
-        break;
-      case 3:
-        bytes.insert(at, 1, bytes[at]);
-        break;
-      case 4:
-        bytes.insert(at, "\xFF\xFF\xFD", 3);
-        break;  // a false header
-      default:
-        bytes.insert(at, 1, static_cast<char>(pick(0, 255)));
-        break;
-    }
-  }
-  return bytes;
-}
-
 std::vector<Input> MakeCorpus() {
   std::mt19937 rng(kSeed);
   std::vector<Input> corpus;
@@ -143,11 +106,12 @@ std::vector<Input> MakeCorpus() {
     Input input{"valid",
                 {static_cast<char>(rng() & 0x7F), static_cast<char>(rng() & 0xFF)},
                 std::uniform_int_distribution<std::size_t>(1, 8)(rng)};
-    for (std::size_t p = 0; p < input.packets; ++p) input.bytes += RandomPacket(rng);
+    for (std::size_t p = 0; p < input.units; ++p) input.bytes += RandomPacket(rng);
     corpus.push_back(input);
   }
   for (int i = 0; i < 300; ++i) {
-    std::string bytes = Mutate(corpus[static_cast<std::size_t>(i)].bytes, rng);
+    std::string bytes =
+        testing::Mutate(corpus[static_cast<std::size_t>(i)].bytes, rng, "\xFF\xFF\xFD");
     if (i % 3 == 0) bytes[0] = static_cast<char>(bytes[0] | 0x80);  // some unstuffed packets
     if (i % 10 == 0) {
       // A status packet without its ERR byte: right CRC, so only a seed reaches that check.
@@ -171,17 +135,7 @@ std::vector<Input> MakeCorpus() {
 }
 
 TEST(DynamixelDecoderFuzzReplay, CorpusIsFixedAndHasEveryKind) {
-  const auto corpus = MakeCorpus();
-  const auto again = MakeCorpus();
-  ASSERT_EQ(corpus.size(), 800u);
-  std::map<std::string, int> kinds;
-  for (std::size_t i = 0; i < corpus.size(); ++i) {
-    ++kinds[corpus[i].kind];
-    ASSERT_EQ(corpus[i].bytes, again[i].bytes) << "the corpus must be reproducible, input " << i;
-  }
-  EXPECT_EQ(kinds["valid"], 300);
-  EXPECT_EQ(kinds["mutated"], 300);
-  EXPECT_EQ(kinds["garbage"], 200);
+  testing::ExpectReproducible(MakeCorpus, 800, {{"valid", 300}, {"mutated", 300}, {"garbage", 200}});
 }
 
 TEST(DynamixelDecoderFuzzReplay, ValidInputsHoldTheirPackets) {
@@ -195,30 +149,17 @@ TEST(DynamixelDecoderFuzzReplay, ValidInputsHoldTheirPackets) {
               input.bytes.size() - 2);
     std::size_t packets = 0;
     while (decoder.Next(packet)) ++packets;
-    EXPECT_EQ(packets, input.packets);
+    EXPECT_EQ(packets, input.units);
     EXPECT_EQ(decoder.buffered(), 0u);
   }
 }
 
 TEST(DynamixelDecoderFuzzReplay, EveryInputPassesTheFuzzEntry) {
-  for (const Input& input : MakeCorpus()) {
-    EXPECT_EQ(LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(input.bytes.data()),
-                                     input.bytes.size()),
-              0);
-  }
+  testing::ExpectEveryInputPasses(MakeCorpus(), LLVMFuzzerTestOneInput);
 }
 
 TEST(DynamixelDecoderFuzzReplay, WritesTheCorpusWhenAsked) {
-  const char* out = std::getenv("TENTACLE_FUZZ_CORPUS_OUT");
-  if (out == nullptr) GTEST_SKIP() << "TENTACLE_FUZZ_CORPUS_OUT not set";
-  std::filesystem::create_directories(out);
-  const auto corpus = MakeCorpus();
-  for (std::size_t i = 0; i < corpus.size(); ++i) {
-    std::ofstream file(std::filesystem::path(out) / (corpus[i].kind + "-" + std::to_string(i)),
-                       std::ios::binary);
-    file.write(corpus[i].bytes.data(), static_cast<std::streamsize>(corpus[i].bytes.size()));
-    ASSERT_TRUE(file.good()) << out;
-  }
+  testing::WriteCorpusIfAsked(MakeCorpus());
 }
 
 }  // namespace
