@@ -2,18 +2,13 @@
 #include "tentacle/calibration/activation_map.h"
 
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <string>
 
+#include "tentacle/config/text_config.h"
+
 namespace tentacle::calibration {
 namespace {
-
-std::string Number(double value) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%g", value);
-  return text;
-}
 
 [[noreturn]] void Unusable(const tentacle::config::CalibrationProfile& profile,
                            const std::string& why) {
@@ -32,25 +27,26 @@ ActivationMap ActivationMap::FromProfile(const tentacle::config::CalibrationProf
   const double rest = profile.rest_level();
   const double reference = profile.reference_level();
   const double reference_activation = profile.reference_activation();
-  if (!std::isfinite(rest)) Unusable(profile, "rest_level is " + Number(rest));
-  if (!std::isfinite(reference)) Unusable(profile, "reference_level is " + Number(reference));
+  if (!std::isfinite(rest)) Unusable(profile, "rest_level is " + config::FormatValue(rest));
+  if (!std::isfinite(reference))
+    Unusable(profile, "reference_level is " + config::FormatValue(reference));
   if (!(reference > rest)) {
-    Unusable(profile,
-             "reference_level " + Number(reference) + " is not above rest_level " + Number(rest));
+    Unusable(profile, "reference_level " + config::FormatValue(reference) +
+                          " is not above rest_level " + config::FormatValue(rest));
   }
   // Written as a negated range test so that NaN fails it too.
   if (!(reference_activation > 0.0 && reference_activation <= 1.0)) {
-    Unusable(profile,
-             "reference_activation " + Number(reference_activation) + " is outside (0, 1]");
+    Unusable(profile, "reference_activation " + config::FormatValue(reference_activation) +
+                          " is outside (0, 1]");
   }
   if (profile.method() == CalibrationProfile::MVC && reference_activation != 1.0) {
-    Unusable(profile,
-             "method MVC needs reference_activation 1, got " + Number(reference_activation));
+    Unusable(profile, "method MVC needs reference_activation 1, got " +
+                          config::FormatValue(reference_activation));
   }
   if (profile.has_rest_spread() &&
       !(profile.rest_spread() >= 0.0 && std::isfinite(profile.rest_spread()))) {
-    Unusable(profile,
-             "rest_spread " + Number(profile.rest_spread()) + " is not a finite value >= 0");
+    Unusable(profile, "rest_spread " + config::FormatValue(profile.rest_spread()) +
+                          " is not a finite value >= 0");
   }
   const double gain = reference_activation / (reference - rest);
   if (!(gain > 0.0) || !std::isfinite(gain)) {

@@ -8,6 +8,7 @@
 
 #include "tentacle/calibration/profile_store.h"
 #include "tentacle/calibration/robust_stats.h"
+#include "tentacle/config/text_config.h"
 
 namespace tentacle::calibration {
 namespace {
@@ -18,12 +19,6 @@ constexpr double kMinMeasuredDuration_s = 0.5;
 // Upper bound on a phase buffer, samples (30 s at 1 kHz is 30 000): keeps a typo in the config
 // from allocating gigabytes.
 constexpr double kMaxBufferSamples = 10'000'000.0;
-
-std::string Num(double value) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%g", value);
-  return text;
-}
 
 bool FiniteAtLeast(double value, double low) { return std::isfinite(value) && value >= low; }
 
@@ -37,35 +32,38 @@ const char* MethodName(Method method) { return method == Method::kMvc ? "MVC" : 
 
 std::string CalibratorConfig::Validate() const {
   if (!(std::isfinite(sample_rate_hz) && sample_rate_hz > 0.0)) {
-    return "sample_rate_hz must be > 0, got " + Num(sample_rate_hz);
+    return "sample_rate_hz must be > 0, got " + config::FormatValue(sample_rate_hz);
   }
   if (!(std::isfinite(max_phase_duration_s) && max_phase_duration_s > 0.0)) {
-    return "max_phase_duration_s must be > 0, got " + Num(max_phase_duration_s);
+    return "max_phase_duration_s must be > 0, got " + config::FormatValue(max_phase_duration_s);
   }
   if (max_phase_duration_s * sample_rate_hz > kMaxBufferSamples) {
-    return "max_phase_duration_s * sample_rate_hz must be at most " + Num(kMaxBufferSamples) +
-           " samples, got " + Num(max_phase_duration_s * sample_rate_hz);
+    return "max_phase_duration_s * sample_rate_hz must be at most " +
+           config::FormatValue(kMaxBufferSamples) + " samples, got " +
+           config::FormatValue(max_phase_duration_s * sample_rate_hz);
   }
   if (!FiniteAtLeast(rest_settle_s, 0.0)) {
-    return "rest_settle_s must be >= 0, got " + Num(rest_settle_s);
+    return "rest_settle_s must be >= 0, got " + config::FormatValue(rest_settle_s);
   }
   if (!FiniteAtLeast(contraction_settle_s, 0.0)) {
-    return "contraction_settle_s must be >= 0, got " + Num(contraction_settle_s);
+    return "contraction_settle_s must be >= 0, got " + config::FormatValue(contraction_settle_s);
   }
   if (!(mvc_quantile > 0.0 && mvc_quantile < 1.0)) {
-    return "mvc_quantile must be in (0, 1), got " + Num(mvc_quantile);
+    return "mvc_quantile must be in (0, 1), got " + config::FormatValue(mvc_quantile);
   }
   if (!(rvc_quantile > 0.0 && rvc_quantile < 1.0)) {
-    return "rvc_quantile must be in (0, 1), got " + Num(rvc_quantile);
+    return "rvc_quantile must be in (0, 1), got " + config::FormatValue(rvc_quantile);
   }
   if (!FiniteAtLeast(margin_spread_factor, 0.0)) {
-    return "margin_spread_factor must be >= 0, got " + Num(margin_spread_factor);
+    return "margin_spread_factor must be >= 0, got " + config::FormatValue(margin_spread_factor);
   }
   if (!FiniteAtLeast(margin_absolute_counts, 0.0)) {
-    return "margin_absolute_counts must be >= 0, got " + Num(margin_absolute_counts);
+    return "margin_absolute_counts must be >= 0, got " +
+           config::FormatValue(margin_absolute_counts);
   }
   if (!(max_saturated_fraction >= 0.0 && max_saturated_fraction < 1.0)) {
-    return "max_saturated_fraction must be in [0, 1), got " + Num(max_saturated_fraction);
+    return "max_saturated_fraction must be in [0, 1), got " +
+           config::FormatValue(max_saturated_fraction);
   }
   return {};
 }
@@ -74,18 +72,22 @@ std::string CalibrationSession::Validate(const CalibratorConfig& config) const {
   std::string problem = CheckUserName(user);
   if (!problem.empty()) return "user: " + problem;
   if (method == Method::kRvc && !(reference_activation > 0.0 && reference_activation <= 1.0)) {
-    return "reference_activation must be in (0, 1] for RVC, got " + Num(reference_activation);
+    return "reference_activation must be in (0, 1] for RVC, got " +
+           config::FormatValue(reference_activation);
   }
   const auto check_phase = [&config](const char* name, double duration_s,
                                      double settle_s) -> std::string {
     const double shortest_s = settle_s + kMinMeasuredDuration_s;
     if (!(std::isfinite(duration_s) && duration_s >= shortest_s)) {
-      return std::string(name) + " must be at least " + Num(shortest_s) + " s (settle " +
-             Num(settle_s) + " s + " + Num(kMinMeasuredDuration_s) + " s), got " + Num(duration_s);
+      return std::string(name) + " must be at least " + config::FormatValue(shortest_s) +
+             " s (settle " + config::FormatValue(settle_s) + " s + " +
+             config::FormatValue(kMinMeasuredDuration_s) + " s), got " +
+             config::FormatValue(duration_s);
     }
     if (duration_s > config.max_phase_duration_s) {
       return std::string(name) + " must be at most max_phase_duration_s " +
-             Num(config.max_phase_duration_s) + " s, got " + Num(duration_s);
+             config::FormatValue(config.max_phase_duration_s) + " s, got " +
+             config::FormatValue(duration_s);
     }
     return {};
   };

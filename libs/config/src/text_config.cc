@@ -105,4 +105,10 @@ void SaveTextFile(const std::string& path, const google::protobuf::Message& mess
   if (ec) throw ConfigError(path + ": cannot be replaced: " + ec.message());
 }
 
+std::string FormatValue(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g", value);
+  return text;
+}
+
 }  // namespace tentacle::config

@@ -2,27 +2,20 @@
 #include "tentacle/control/intention.h"
 
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
+#include "tentacle/config/text_config.h"
+
 namespace tentacle::control {
-namespace {
-
-std::string Num(double value) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%g", value);
-  return text;
-}
-
-}  // namespace
-
 std::string IntentionConfig::Validate() const {
   if (!(threshold > 0.0f && threshold < 1.0f)) {
-    return "threshold must be in (0, 1), got " + Num(static_cast<double>(threshold));
+    return "threshold must be in (0, 1), got " +
+           config::FormatValue(static_cast<double>(threshold));
   }
   if (!(hysteresis >= 0.0f && hysteresis < threshold)) {
-    return "hysteresis must be in [0, threshold " + Num(static_cast<double>(threshold)) +
-           "), got " + Num(static_cast<double>(hysteresis));
+    return "hysteresis must be in [0, threshold " +
+           config::FormatValue(static_cast<double>(threshold)) + "), got " +
+           config::FormatValue(static_cast<double>(hysteresis));
   }
   return {};
 }

@@ -3,38 +3,33 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+
+#include "tentacle/config/text_config.h"
 
 namespace tentacle::control {
-namespace {
-
-std::string Num(double value) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%g", value);
-  return text;
-}
-
-}  // namespace
-
 std::string TravelLimitsConfig::Validate() const {
   if (!std::isfinite(extended_rotation_deg)) {
-    return "extended_rotation_deg must be finite, got " + Num(extended_rotation_deg);
+    return "extended_rotation_deg must be finite, got " +
+           config::FormatValue(extended_rotation_deg);
   }
   if (!(std::isfinite(max_coil_rotation_deg) && max_coil_rotation_deg > extended_rotation_deg)) {
     return "max_coil_rotation_deg must be above extended_rotation_deg " +
-           Num(extended_rotation_deg) + ", got " + Num(max_coil_rotation_deg);
+           config::FormatValue(extended_rotation_deg) + ", got " +
+           config::FormatValue(max_coil_rotation_deg);
   }
   const double travel_deg = max_coil_rotation_deg - extended_rotation_deg;
   if (!(slow_margin_deg >= 0.0 && slow_margin_deg <= travel_deg / 2.0)) {
-    return "slow_margin_deg must be in [0, half the travel " + Num(travel_deg / 2.0) + "], got " +
-           Num(slow_margin_deg);
+    return "slow_margin_deg must be in [0, half the travel " +
+           config::FormatValue(travel_deg / 2.0) + "], got " + config::FormatValue(slow_margin_deg);
   }
   if (!(creep_speed_fraction > 0.0 && creep_speed_fraction <= 1.0)) {
-    return "creep_speed_fraction must be in (0, 1], got " + Num(creep_speed_fraction);
+    return "creep_speed_fraction must be in (0, 1], got " +
+           config::FormatValue(creep_speed_fraction);
   }
   if (!(at_limit_tolerance_deg >= 0.0 && at_limit_tolerance_deg < travel_deg / 2.0)) {
-    return "at_limit_tolerance_deg must be in [0, half the travel " + Num(travel_deg / 2.0) +
-           "), got " + Num(at_limit_tolerance_deg);
+    return "at_limit_tolerance_deg must be in [0, half the travel " +
+           config::FormatValue(travel_deg / 2.0) + "), got " +
+           config::FormatValue(at_limit_tolerance_deg);
   }
   return {};
 }

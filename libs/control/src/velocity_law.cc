@@ -3,17 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
+
+#include "tentacle/config/text_config.h"
 
 namespace tentacle::control {
 namespace {
-
-std::string Num(double value) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%g", value);
-  return text;
-}
 
 Direction Opposite(Direction direction) {
   return direction == Direction::kCoil ? Direction::kUncoil : Direction::kCoil;
@@ -38,18 +33,19 @@ float Larger(float a, float b) { return std::fmax(std::fmax(a, 0.0f), std::fmax(
 
 std::string VelocityLawConfig::Validate() const {
   if (!(std::isfinite(max_velocity_rad_s) && max_velocity_rad_s > 0.0f)) {
-    return "max_velocity_rad_s must be > 0, got " + Num(static_cast<double>(max_velocity_rad_s));
+    return "max_velocity_rad_s must be > 0, got " +
+           config::FormatValue(static_cast<double>(max_velocity_rad_s));
   }
   std::string problem = intention.Validate();
   if (!problem.empty()) return "intention." + problem;
   const double burst_max_s = one_channel.toggle_burst_max_s;
   if (!(std::isfinite(burst_max_s) && burst_max_s >= 0.0)) {
-    return "one_channel.toggle_burst_max_s must be >= 0, got " + Num(burst_max_s);
+    return "one_channel.toggle_burst_max_s must be >= 0, got " + config::FormatValue(burst_max_s);
   }
   const double burst_min_s = one_channel.toggle_burst_min_s;
   if (!(burst_min_s >= 0.0 && (burst_min_s < burst_max_s || burst_max_s == 0.0))) {
-    return "one_channel.toggle_burst_min_s must be in [0, toggle_burst_max_s " + Num(burst_max_s) +
-           "), got " + Num(burst_min_s);
+    return "one_channel.toggle_burst_min_s must be in [0, toggle_burst_max_s " +
+           config::FormatValue(burst_max_s) + "), got " + config::FormatValue(burst_min_s);
   }
   problem = limits.Validate();
   if (!problem.empty()) return "limits." + problem;

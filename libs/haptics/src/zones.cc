@@ -3,17 +3,12 @@
 #include "tentacle/haptics/zones.h"
 
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
+
+#include "tentacle/config/text_config.h"
 
 namespace tentacle::haptics {
 namespace {
-
-std::string Num(double value) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%g", value);
-  return text;
-}
 
 bool InUnitRange(float value) { return value >= 0.0f && value <= 1.0f; }
 
@@ -30,29 +25,33 @@ int ZonesReached(double rotation_deg, double first_deg, double width_deg, int co
 
 std::string ZonesConfig::Validate() const {
   if (!(std::isfinite(zone_width_deg) && zone_width_deg > 0.0)) {
-    return "zone_width_deg must be > 0, got " + Num(zone_width_deg);
+    return "zone_width_deg must be > 0, got " + config::FormatValue(zone_width_deg);
   }
   if (tactor_count < 1 || tactor_count > kMaxTactors) {
     return "tactor_count must be in [1, " + std::to_string(kMaxTactors) + "], got " +
            std::to_string(tactor_count);
   }
   if (!(hysteresis_deg >= 0.0 && hysteresis_deg < zone_width_deg / 2.0)) {
-    return "hysteresis_deg must be in [0, zone_width_deg / 2 = " + Num(zone_width_deg / 2.0) +
-           "), got " + Num(hysteresis_deg);
+    return "hysteresis_deg must be in [0, zone_width_deg / 2 = " +
+           config::FormatValue(zone_width_deg / 2.0) + "), got " +
+           config::FormatValue(hysteresis_deg);
   }
   if (!(rest_band_deg > hysteresis_deg && rest_band_deg < zone_width_deg - hysteresis_deg)) {
-    return "rest_band_deg must be in (hysteresis_deg " + Num(hysteresis_deg) +
-           ", zone_width_deg - hysteresis_deg " + Num(zone_width_deg - hysteresis_deg) + "), got " +
-           Num(rest_band_deg);
+    return "rest_band_deg must be in (hysteresis_deg " + config::FormatValue(hysteresis_deg) +
+           ", zone_width_deg - hysteresis_deg " +
+           config::FormatValue(zone_width_deg - hysteresis_deg) + "), got " +
+           config::FormatValue(rest_band_deg);
   }
   if (!InUnitRange(steady_intensity)) {
-    return "steady_intensity must be in [0, 1], got " + Num(static_cast<double>(steady_intensity));
+    return "steady_intensity must be in [0, 1], got " +
+           config::FormatValue(static_cast<double>(steady_intensity));
   }
   if (!InUnitRange(onset_intensity)) {
-    return "onset_intensity must be in [0, 1], got " + Num(static_cast<double>(onset_intensity));
+    return "onset_intensity must be in [0, 1], got " +
+           config::FormatValue(static_cast<double>(onset_intensity));
   }
   if (!(std::isfinite(onset_duration_s) && onset_duration_s >= 0.0)) {
-    return "onset_duration_s must be >= 0, got " + Num(onset_duration_s);
+    return "onset_duration_s must be >= 0, got " + config::FormatValue(onset_duration_s);
   }
   return {};
 }

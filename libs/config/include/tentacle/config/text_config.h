@@ -31,4 +31,8 @@ void SaveTextFile(const std::string& path, const google::protobuf::Message& mess
 /// The message as text format.
 std::string ToText(const google::protobuf::Message& message);
 
+/// A value as the validation messages of every config quote it: printf's %g, the shortest form
+/// ("0.3", "1e+06", "nan").
+std::string FormatValue(double value);
+
 }  // namespace tentacle::config
