@@ -389,6 +389,15 @@ void Unregister(Node::Impl& impl, Core* core, std::vector<Core*> Node::Impl::*li
   vec.erase(std::remove(vec.begin(), vec.end(), core), vec.end());
 }
 
+// The QoS of a new endpoint on `topic_name`: the table's or the caller's, checked.
+TopicQos EndpointQos(const std::string& topic_name, const EndpointOptions& options) {
+  TopicQos qos = options.use_table ? QosFor(topic_name) : options.qos;
+  qos.topic = topic_name;
+  const std::string problem = Validate(qos);
+  if (!problem.empty()) throw TransportError("invalid QoS: " + problem);
+  return qos;
+}
+
 bool WaitUntil(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
   const auto end = std::chrono::steady_clock::now() + timeout;
   while (!done()) {
@@ -406,10 +415,7 @@ class DdsWriterCore final : public WriterCore, public dds::DataWriterListener {
       : impl_(std::move(impl)), source_id_(std::move(source_id)), ops_(std::move(ops)),
         report_(options.report_health) {
     dds::Topic* topic = impl_->TopicFor(topic_name, type_name, make_type_support);
-    qos_ = options.use_table ? QosFor(topic_name) : options.qos;
-    qos_.topic = topic_name;
-    std::string problem = Validate(qos_);
-    if (!problem.empty()) throw TransportError("invalid QoS: " + problem);
+    qos_ = EndpointQos(topic_name, options);
     dds::DataWriterQos wqos = ToWriterQos(qos_);
     if (impl_->publisher->get_datawriter_qos_from_profile(topic_name, wqos) ==
         ReturnCode_t::RETCODE_OK) {
@@ -540,10 +546,7 @@ class DdsReaderCore final : public ReaderCore, public dds::DataReaderListener {
       : impl_(std::move(impl)), ops_(std::move(ops)), on_data_(std::move(on_data)),
         report_(options.report_health) {
     dds::Topic* topic = impl_->TopicFor(topic_name, type_name, make_type_support);
-    qos_ = options.use_table ? QosFor(topic_name) : options.qos;
-    qos_.topic = topic_name;
-    std::string problem = Validate(qos_);
-    if (!problem.empty()) throw TransportError("invalid QoS: " + problem);
+    qos_ = EndpointQos(topic_name, options);
     dds::DataReaderQos rqos = ToReaderQos(qos_);
     if (impl_->subscriber->get_datareader_qos_from_profile(topic_name, rqos) ==
         ReturnCode_t::RETCODE_OK) {
