@@ -4,3 +4,4 @@ tentacle_cc_library(NAME dynamixel SRCS src/protocol.cc src/control_table.cc src
 tentacle_cc_test(NAME dynamixel_protocol_test SRCS test/protocol_test.cc
   DEPS tentacle::dynamixel LABELS unit)
 add_subdirectory(fuzz)
+tentacle_cc_test(NAME dynamixel_bus_test SRCS test/bus_test.cc DEPS tentacle::dynamixel LABELS unit)

@@ -27,13 +27,21 @@ void Bus::Send(const PacketBuffer& packet) {
   }
 }
 
-void Bus::Receive(std::uint8_t id, const char* what, Packet& packet) {
+void Bus::Receive(std::uint8_t id, const char* what, Packet& packet, std::size_t params) {
   const auto deadline = std::chrono::steady_clock::now() + reply_timeout_;
   std::uint8_t chunk[256];
+  std::size_t stale_params = kAnyParams;
   while (true) {
     while (decoder_.Next(packet)) {
-      if (packet.is_status() && packet.id == id) return;
       // A status from another ID (or an echo on a half-duplex adapter): not ours, skip it.
+      if (!packet.is_status() || packet.id != id) continue;
+      if (params == kAnyParams || (packet.error & 0x7F) != 0 || packet.param_count == params) {
+        return;
+      }
+      // The right servo, the wrong answer: its late reply to an instruction that timed out
+      // (the flush before sending cannot catch a reply still on its way). Ours may follow.
+      ++stats_.stale_replies;
+      stale_params = packet.param_count;
     }
     const auto now = std::chrono::steady_clock::now();
     if (now >= deadline) {
@@ -45,8 +53,13 @@ void Bus::Receive(std::uint8_t id, const char* what, Packet& packet) {
       throw BusError(BusError::Kind::kTimeout, id,
                      IdText(id) + ": no reply to " + what + " within " +
                          std::to_string(reply_timeout_.count()) + " us" +
-                         (partial ? " (truncated packet)"
-                                  : decoder_.crc_errors() > 0 ? " (bad CRC seen)" : ""));
+                         (partial                     ? " (truncated packet)"
+                          : stale_params != kAnyParams ? " (a reply with " +
+                                                             std::to_string(stale_params) +
+                                                             " parameters skipped, expected " +
+                                                             std::to_string(params) + ")"
+                          : decoder_.crc_errors() > 0  ? " (bad CRC seen)"
+                                                       : ""));
     }
     std::size_t n = 0;
     try {
@@ -70,13 +83,8 @@ void Bus::CheckStatus(const Packet& packet, const char* what) {
 std::uint16_t Bus::Ping(std::uint8_t id, std::uint8_t* firmware) {
   EncodePing(id, out_);
   Send(out_);
-  Receive(id, "Ping", in_);
+  Receive(id, "Ping", in_, 3);
   CheckStatus(in_, "Ping");
-  if (in_.param_count != 3) {
-    throw BusError(BusError::Kind::kProtocol, id, IdText(id) + ": Ping reply has " +
-                                                      std::to_string(in_.param_count) +
-                                                      " parameters, expected 3");
-  }
   if (firmware != nullptr) *firmware = in_.params[2];
   return GetU16(in_.params.data());
 }
@@ -84,13 +92,8 @@ std::uint16_t Bus::Ping(std::uint8_t id, std::uint8_t* firmware) {
 void Bus::Read(std::uint8_t id, std::uint16_t address, std::uint16_t length, std::uint8_t* out) {
   EncodeRead(id, address, length, out_);
   Send(out_);
-  Receive(id, "Read", in_);
+  Receive(id, "Read", in_, length);
   CheckStatus(in_, "Read");
-  if (in_.param_count != length) {
-    throw BusError(BusError::Kind::kProtocol, id,
-                   IdText(id) + ": Read of " + std::to_string(length) + " bytes at " +
-                       std::to_string(address) + " returned " + std::to_string(in_.param_count));
-  }
   std::memcpy(out, in_.params.data(), length);
 }
 
@@ -101,7 +104,7 @@ void Bus::Write(std::uint8_t id, std::uint16_t address, const std::uint8_t* data
   if (id == kBroadcastId) return;  // broadcast writes are not answered
   char what[48];
   std::snprintf(what, sizeof(what), "Write at address %u", static_cast<unsigned>(address));
-  Receive(id, what, in_);
+  Receive(id, what, in_, 0);
   CheckStatus(in_, what);
 }
 
@@ -118,7 +121,7 @@ void Bus::Write4(std::uint8_t id, std::uint16_t address, std::int32_t value) {
 void Bus::Reboot(std::uint8_t id) {
   EncodeReboot(id, out_);
   Send(out_);
-  Receive(id, "Reboot", in_);
+  Receive(id, "Reboot", in_, 0);
   CheckStatus(in_, "Reboot");
 }
 
@@ -135,12 +138,7 @@ void Bus::SyncRead(std::uint16_t address, std::uint16_t length, const std::uint8
   EncodeSyncRead(address, length, ids, count, out_);
   Send(out_);
   for (std::size_t i = 0; i < count; ++i) {
-    Receive(ids[i], "Sync Read", in_);
-    if ((in_.error & 0x7F) == 0 && in_.param_count != length) {
-      throw BusError(BusError::Kind::kProtocol, ids[i],
-                     IdText(ids[i]) + ": Sync Read reply has " + std::to_string(in_.param_count) +
-                         " bytes, expected " + std::to_string(length));
-    }
+    Receive(ids[i], "Sync Read", in_, length);
     errors[i] = in_.error;
     if ((in_.error & 0x7F) == 0) std::memcpy(out + i * length, in_.params.data(), length);
   }
@@ -151,7 +149,7 @@ void Bus::FastSyncRead(std::uint16_t address, std::uint16_t length, const std::u
   EncodeFastSyncRead(address, length, ids, count, out_);
   Send(out_);
   decoder_.ExpectUnstuffedNext();
-  Receive(kBroadcastId, "Fast Sync Read", in_);
+  Receive(kBroadcastId, "Fast Sync Read", in_, kAnyParams);
   FastReplyEntry entries[32];
   if (count > 32 || !ParseFastSyncReadReply(in_, length, entries, count)) {
     throw BusError(BusError::Kind::kProtocol, kBroadcastId, "Fast Sync Read reply malformed");

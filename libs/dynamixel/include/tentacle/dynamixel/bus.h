@@ -33,6 +33,9 @@ struct BusStats {
   std::uint64_t status_errors = 0;
   std::uint64_t crc_errors = 0;
   std::uint64_t garbage_bytes = 0;
+  /// Status packets from the right ID with the wrong parameter count, skipped: late replies to
+  /// an earlier, timed-out instruction.
+  std::uint64_t stale_replies = 0;
 };
 
 class Bus {
@@ -65,8 +68,10 @@ class Bus {
 
  private:
   void Send(const PacketBuffer& packet);
-  /// Waits for the next status packet from `id`; throws BusError on timeout.
-  void Receive(std::uint8_t id, const char* what, Packet& packet);
+  static constexpr std::size_t kAnyParams = static_cast<std::size_t>(-1);
+  /// Waits for the next status packet from `id` that answers this instruction: one reporting an
+  /// error, or one with `params` parameters (kAnyParams: any). Throws BusError on timeout.
+  void Receive(std::uint8_t id, const char* what, Packet& packet, std::size_t params);
   void CheckStatus(const Packet& packet, const char* what);
 
   serial::SerialPort port_;
