@@ -18,6 +18,7 @@
 
 #include "tentacle/actuation/command_gate.h"
 #include "tentacle/app/app.h"
+#include "tentacle/app/realtime.h"
 #include "tentacle/config/actuation_service.pb.h"
 #include "tentacle/config/text_config.h"
 #include "tentacle/dynamixel/control_table.h"
@@ -56,6 +57,9 @@ std::string CheckConfig(const tentacle::config::ActuationServiceConfig& c) {
     return "velocity_limit_rad_s: must be in (0, 24.5]";
   }
   if (c.max_consecutive_bus_errors() == 0) return "max_consecutive_bus_errors: must be >= 1";
+  if (!(c.bus_fault_after_ms() >= 0 && c.bus_fault_after_ms() <= 1000)) {
+    return "bus_fault_after_ms: outside [0, 1000]";
+  }
   if (!(c.profile_acceleration_rad_s2() >= 0) || c.profile_acceleration_rad_s2() > 12000) {
     return "profile_acceleration_rad_s2: outside [0, 12000]";
   }
@@ -84,7 +88,9 @@ class ActuationService {
         });
   }
 
-  void Run() {
+  void Run(int rt_priority) {
+    // The bus cycle only: Fast DDS's threads, started with the node, keep the default scheduler.
+    tentacle::app::EnterRealtime(rt_priority, "bus cycle");
     const auto period = std::chrono::nanoseconds(
         static_cast<std::int64_t>(1e9 / config_.bus_rate_hz()));
     auto next = std::chrono::steady_clock::now();
@@ -102,7 +108,10 @@ class ActuationService {
           continue;
         }
       }
-      if (state_ == msg::ACTUATOR_INACTIVE && config_.auto_activate()) Activate();
+      if (state_ == msg::ACTUATOR_INACTIVE && config_.auto_activate()) {
+        Activate();
+        if (state_ == msg::ACTUATOR_FAULT) continue;  // the bus is closed: reconfigure first
+      }
       const auto cycle_start = std::chrono::steady_clock::now();
       Cycle();
       cycle_metric_.Record(
@@ -209,12 +218,26 @@ class ActuationService {
   }
 
   void Activate() {
-    try {
-      pair_->EnableTorque(true);
-      state_ = msg::ACTUATOR_ACTIVE;
-      spdlog::info("ACTIVE: torque on");
-    } catch (const std::exception& error) {
-      Fault(std::string("cannot enable torque: ") + error.what());
+    // Enabling torque is idempotent: a reply lost to a busy machine is tried again, as many
+    // times as a bus cycle may fail in a row.
+    for (std::uint32_t attempt = 1;; ++attempt) {
+      try {
+        pair_->EnableTorque(true);
+        state_ = msg::ACTUATOR_ACTIVE;
+        spdlog::info("ACTIVE: torque on");
+        return;
+      } catch (const dxl::BusError& error) {
+        if (error.kind() != dxl::BusError::Kind::kTimeout ||
+            attempt >= config_.max_consecutive_bus_errors()) {
+          Fault(std::string("cannot enable torque: ") + error.what());
+          return;
+        }
+        spdlog::warn("enabling torque, attempt {} of {}: {}", attempt,
+                     config_.max_consecutive_bus_errors(), error.what());
+      } catch (const std::exception& error) {
+        Fault(std::string("cannot enable torque: ") + error.what());
+        return;
+      }
     }
   }
 
@@ -250,13 +273,19 @@ class ActuationService {
       healthy = pair_->Cycle(out.servo_goal_rad_s, states);
       consecutive_errors_ = 0;
     } catch (const dxl::BusError& error) {
-      ++consecutive_errors_;
-      if (consecutive_errors_ >= config_.max_consecutive_bus_errors() ||
-          error.kind() == dxl::BusError::Kind::kSerial) {
-        Fault(error.what());
-      } else {
-        spdlog::warn("bus error {} of {} allowed: {}", consecutive_errors_,
-                     config_.max_consecutive_bus_errors(), error.what());
+      if (consecutive_errors_++ == 0) first_error_s_ = in.now_s;
+      const double failing_ms = (MonoS() - first_error_s_) * 1000.0;
+      if (error.kind() == dxl::BusError::Kind::kSerial ||
+          (consecutive_errors_ >= config_.max_consecutive_bus_errors() &&
+           failing_ms >= config_.bus_fault_after_ms())) {
+        Fault(error.what() + (consecutive_errors_ > 1
+                                  ? fmt::format(" ({} failed cycles in {:.0f} ms)",
+                                                consecutive_errors_, failing_ms)
+                                  : std::string()));
+      } else if (consecutive_errors_ <= config_.max_consecutive_bus_errors()) {
+        spdlog::warn("bus error {} ({} allowed, and {} ms): {}", consecutive_errors_,
+                     config_.max_consecutive_bus_errors(), config_.bus_fault_after_ms(),
+                     error.what());
       }
       return;
     }
@@ -367,6 +396,7 @@ class ActuationService {
   std::optional<dxl::Xm430Pair> pair_;
   msg::ActuatorLifecycle state_ = msg::ACTUATOR_UNCONFIGURED;
   std::uint32_t consecutive_errors_ = 0;
+  double first_error_s_ = 0.0;  // when the current run of failed cycles began
   std::string last_configure_error_;
   bool rest_known_ = false;
   std::array<double, 2> rest_rad_{0.0, 0.0};
@@ -384,7 +414,14 @@ int main(int argc, char** argv) {
   std::string device;
   app.flags().AddString("device", "serial port of the device (overrides the config's device)",
                         &device);
+  int rt_priority = 0;
+  tentacle::app::AddRealtimeFlag(app.flags(), &rt_priority);
   if (auto code = app.Parse(argc, argv)) return *code;
+  if (const std::string problem = tentacle::app::CheckRealtimePriority(rt_priority);
+      !problem.empty()) {
+    spdlog::error("{}", problem);
+    return 2;
+  }
   tentacle::config::ActuationServiceConfig config;
   try {
     if (!app.config_path().empty()) tentacle::config::LoadTextFile(app.config_path(), config);
@@ -402,7 +439,7 @@ int main(int argc, char** argv) {
   try {
     transport::Node node(app.NodeOptions());
     ActuationService service(app, config, node);
-    service.Run();
+    service.Run(rt_priority);
   } catch (const std::exception& error) {
     spdlog::error("{}", error.what());
     return 1;

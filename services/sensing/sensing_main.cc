@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include "tentacle/app/app.h"
+#include "tentacle/app/realtime.h"
 #include "tentacle/board/board_reader.h"
 #include "tentacle/config/sensing_service.pb.h"
 #include "tentacle/config/text_config.h"
@@ -57,7 +58,10 @@ class SensingService {
     envelope_writer_ = node.CreateWriter<msg::EmgEnvelope>(transport::topic::kEmgEnvelope);
   }
 
-  void Run() {
+  void Run(int rt_priority) {
+    // The board reader only: Fast DDS's threads, started with the node, keep the default
+    // scheduler.
+    tentacle::app::EnterRealtime(rt_priority, "board reader");
     while (!app_.StopRequested()) {
       try {
         tentacle::board::BoardReaderOptions options;
@@ -145,7 +149,14 @@ int main(int argc, char** argv) {
   std::string device;
   app.flags().AddString("device", "serial port of the device (overrides the config's device)",
                         &device);
+  int rt_priority = 0;
+  tentacle::app::AddRealtimeFlag(app.flags(), &rt_priority);
   if (auto code = app.Parse(argc, argv)) return *code;
+  if (const std::string problem = tentacle::app::CheckRealtimePriority(rt_priority);
+      !problem.empty()) {
+    spdlog::error("{}", problem);
+    return 2;
+  }
   tentacle::config::SensingServiceConfig config;
   try {
     if (!app.config_path().empty()) tentacle::config::LoadTextFile(app.config_path(), config);
@@ -158,7 +169,7 @@ int main(int argc, char** argv) {
   try {
     transport::Node node(app.NodeOptions());
     SensingService service(app, config, node);
-    service.Run();
+    service.Run(rt_priority);
   } catch (const std::exception& error) {
     spdlog::error("{}", error.what());
     return 1;

@@ -25,6 +25,7 @@
 
 #include "scenario_plant.h"
 #include "tentacle/app/app.h"
+#include "tentacle/app/realtime.h"
 #include "tentacle/config/scenario.pb.h"
 #include "tentacle/config/text_config.h"
 #include "tentacle/dynamixel/control_table.h"
@@ -267,6 +268,7 @@ int Main(int argc, char** argv) {
   int baud = 1'000'000;
   int firmware = 46;
   int seed = 0;
+  int rt_priority = 0;
   bool help = false;
   app::Flags flags;
   flags.AddString("link", "create this symlink to the pty (e.g. /tmp/tentacle/dxl)", &link);
@@ -277,6 +279,9 @@ int Main(int argc, char** argv) {
                &firmware);
   flags.AddInt("seed", "seed of the plant's current noise, replacing the scenario's (0: keep it)",
                &seed);
+  // Servos answer within their Return Delay Time whatever else the machine does: under load the
+  // simulated ones keep that timing only when they are scheduled first.
+  app::AddRealtimeFlag(flags, &rt_priority);
   flags.AddString("log-level", "trace | debug | info | warn | error | off", &log_level);
   flags.AddBool("help", "print this help and exit", &help);
   const std::string error = flags.Parse(argc, argv);
@@ -303,6 +308,10 @@ int Main(int argc, char** argv) {
   }
   if (seed < 0) {
     std::fprintf(stderr, "%s: --seed: %d is negative (0 keeps the scenario's)\n", kProgram, seed);
+    return 2;
+  }
+  if (const std::string problem = app::CheckRealtimePriority(rt_priority); !problem.empty()) {
+    std::fprintf(stderr, "%s: %s\n", kProgram, problem.c_str());
     return 2;
   }
   if (firmware < 0 || firmware > 255) {
@@ -360,6 +369,7 @@ int Main(int argc, char** argv) {
         "\"ids\":[1,2],\"t_ns\":%" PRId64 "}\n",
         pty.slave_path().c_str(), pty.link().c_str(), baud, NowNs());
     std::fflush(stdout);
+    app::EnterRealtime(rt_priority, "servo bus");
     bus.Run(signal_fd);
   } catch (const serial::SerialError& e) {
     spdlog::error("{}", e.what());

@@ -29,6 +29,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tentacle/app/app.h"
+#include "tentacle/app/realtime.h"
 #include "tentacle/board/adc_recording.h"
 #include "tentacle/board/emg_synth.h"
 #include "tentacle/board/frame.h"
@@ -171,6 +172,7 @@ struct Options {
   std::string start_at_ns;  // CLOCK_REALTIME of sample 0, shared with the other simulators
   double duration_s = 0.0;
   int seed = 0;  // 0: the scenario's
+  int rt_priority = 0;
   std::string log_level = "info";
   bool help = false;
 };
@@ -194,6 +196,9 @@ std::string Check(const Options& o) {
   }
   if (o.duration_s < 0.0) return "--duration must be >= 0";
   if (o.seed < 0) return "--seed must be >= 0 (0: the scenario's)";
+  if (std::string problem = tentacle::app::CheckRealtimePriority(o.rt_priority); !problem.empty()) {
+    return problem;
+  }
   return {};
 }
 
@@ -219,6 +224,9 @@ int main(int argc, char** argv) {
   flags.AddDouble("duration", "seconds of stream, then stop; 0: until stopped", &o.duration_s);
   flags.AddInt("seed", "seed of the synthetic signal, replacing the scenario's (0: keep it)",
                &o.seed);
+  // A board samples on its own clock: the simulated one keeps that pace under load only when it
+  // is scheduled first.
+  tentacle::app::AddRealtimeFlag(flags, &o.rt_priority);
   flags.AddString("log-level", "trace | debug | info | warn | error | off", &o.log_level);
   flags.AddBool("help", "print this help and exit", &o.help);
   const char* summary =
@@ -350,6 +358,7 @@ int main(int argc, char** argv) {
   spdlog::info("streaming on {} (-> {}), sample 0 at {} ns", pty->device_path(), pty->slave_path(),
                start_real_ns);
 
+  tentacle::app::EnterRealtime(o.rt_priority, "board clock");
   FrameQueue queue;
   tentacle::board::FrameHeader header;
   header.channel_count = channels;

@@ -1,7 +1,12 @@
 // Unit tests of the shared command-line parser.
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
+
+#include <thread>
 
 #include "tentacle/app/app.h"
+#include "tentacle/app/realtime.h"
 
 namespace tentacle::app {
 namespace {
@@ -63,6 +68,41 @@ TEST(Flags, UsageListsEveryFlagWithDefault) {
   std::string usage = flags.Usage("prog", "Does things.");
   EXPECT_NE(usage.find("--count N"), std::string::npos);
   EXPECT_NE(usage.find("(default: 3)"), std::string::npos);
+}
+
+TEST(Realtime, FlagIsCheckedAndTheThreadGetsWhatWasReported) {
+  Flags flags;
+  int priority = 0;
+  AddRealtimeFlag(flags, &priority);
+  const char* argv[] = {"prog", "--rt-priority", "150"};
+  ASSERT_EQ(flags.Parse(3, argv), "");
+  EXPECT_NE(CheckRealtimePriority(priority).find("--rt-priority: 150"), std::string::npos);
+  EXPECT_NE(CheckRealtimePriority(-1), "");
+  EXPECT_EQ(CheckRealtimePriority(0), "");
+  EXPECT_EQ(CheckRealtimePriority(99), "");
+
+  // Whatever the machine allows, the result tells the truth about the calling thread, and only
+  // that thread changes (here a thread of its own, so the test's stays as it was).
+  int policy_after = -1, priority_after = -1;
+  bool entered = false;
+  std::thread loop([&] {
+    EXPECT_TRUE(EnterRealtime(0, "test loop"));
+    entered = EnterRealtime(10, "test loop");
+    sched_param param{};
+    pthread_getschedparam(pthread_self(), &policy_after, &param);
+    priority_after = param.sched_priority;
+  });
+  loop.join();
+  if (entered) {
+    EXPECT_EQ(policy_after, SCHED_FIFO);
+    EXPECT_EQ(priority_after, 10);
+  } else {
+    EXPECT_EQ(policy_after, SCHED_OTHER);
+  }
+  int policy_here = -1;
+  sched_param here{};
+  pthread_getschedparam(pthread_self(), &policy_here, &here);
+  EXPECT_EQ(policy_here, SCHED_OTHER);
 }
 
 }  // namespace
