@@ -170,6 +170,98 @@ TEST(ActuationSafety, KillingControlStopsTheMotorsAndRestartResumes) {
   EXPECT_EQ(actuation.Stop(), 0);
 }
 
+// The servos fall silent (the simulator stopped with SIGSTOP, domain 66). A silence shorter than
+// bus_fault_after_ms is a run of bus errors and no fault: torque stays on and the tentacle goes on
+// moving. A longer one is a FAULT (torque off); when the servos answer again actuation
+// reconfigures them and the motion resumes.
+TEST(ActuationSafety, ShortServoSilenceIsNoFaultLongOneIs) {
+  const std::string dir = ::testing::TempDir() + "/actuation_silence";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  constexpr double kFaultAfterMs = 100.0;
+  {
+    std::ofstream config(dir + "/actuation.txtpb");
+    config << "bus_fault_after_ms: " << kFaultAfterMs << " reconnect_period_s: 0.5\n";
+  }
+  const std::string link = dir + "/dxl";
+  ChildProcess sim(BinPath("tentacle-sim-dynamixel"), {"--link", link, "--log-level", "warn"}, {},
+                   dir + "/sim.stderr");
+  ASSERT_TRUE(sim.WaitForLine([](const std::string& l) { return l.find("ready") != std::string::npos; },
+                              milliseconds(10000)));
+  ChildProcess actuation(BinPath("tentacle-actuation"),
+                         {"--device", link, "--domain", "66", "--config", dir + "/actuation.txtpb"},
+                         {}, dir + "/actuation.stderr");
+  ChildProcess control(BinPath("tentacle-demo-commander"),
+                       {"--domain", "66", "--velocity", "1.0", "--log-level", "warn"});
+  transport::NodeOptions options;
+  options.name = "silence-test";
+  options.domain_id = 66;
+  options.publish_health = false;
+  transport::Node node(options);
+  std::mutex mutex;
+  int faults = 0;           // MotorState samples in FAULT
+  bool moving = false;      // the newest sample: ACTIVE with a nonzero goal
+  auto reader = node.CreateReader<msg::MotorState>(
+      transport::topic::kMotorState, [&](const msg::MotorState& m, const transport::ReceiveInfo&) {
+        if (m.motor_id() != 1) return;
+        std::lock_guard<std::mutex> lock(mutex);
+        if (m.lifecycle() == msg::ACTUATOR_FAULT) ++faults;
+        moving = m.lifecycle() == msg::ACTUATOR_ACTIVE && m.goal_velocity_rad_s() != 0.0F;
+      });
+  auto wait_moving = [&](milliseconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (moving) return true;
+      }
+      std::this_thread::sleep_for(milliseconds(5));
+    }
+    return false;
+  };
+  auto faults_now = [&] {
+    std::lock_guard<std::mutex> lock(mutex);
+    return faults;
+  };
+  // Stops the servos for about `pause`; returns how long they really were stopped.
+  auto silence = [&](milliseconds pause) {
+    const auto start = std::chrono::steady_clock::now();
+    EXPECT_TRUE(sim.Signal(SIGSTOP));
+    std::this_thread::sleep_for(pause);
+    EXPECT_TRUE(sim.Signal(SIGCONT));
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+        .count();
+  };
+  ASSERT_TRUE(wait_moving(milliseconds(20000))) << "the servos never moved";
+  std::this_thread::sleep_for(milliseconds(300));
+
+  // 20 ms of silence: several cycles at 500 Hz fail, more than max_consecutive_bus_errors, but
+  // for less than bus_fault_after_ms. A loaded machine may stretch the pause; then it proves
+  // nothing and is tried again.
+  bool short_pause_seen = false;
+  for (int attempt = 0; attempt < 3 && !short_pause_seen; ++attempt) {
+    const int before = faults_now();
+    const double paused_ms = silence(milliseconds(20));
+    std::this_thread::sleep_for(milliseconds(300));
+    if (paused_ms > kFaultAfterMs - 20.0) continue;
+    short_pause_seen = true;
+    std::printf("servos silent %.1f ms: %d FAULT samples\n", paused_ms, faults_now() - before);
+    EXPECT_EQ(faults_now(), before) << "a " << paused_ms << " ms silence was taken for a fault";
+    EXPECT_TRUE(wait_moving(milliseconds(1000))) << "the tentacle stopped after a short silence";
+  }
+  EXPECT_TRUE(short_pause_seen) << "the machine never paused the servos for less than "
+                                << kFaultAfterMs - 20.0 << " ms";
+
+  // 400 ms of silence: a FAULT, then reconfiguration and the motion again.
+  const int before = faults_now();
+  const double paused_ms = silence(milliseconds(400));
+  std::printf("servos silent %.1f ms\n", paused_ms);
+  EXPECT_TRUE(wait_moving(milliseconds(5000))) << "the motion never resumed after the fault";
+  EXPECT_GT(faults_now(), before) << "a " << paused_ms << " ms silence was no fault";
+  control.Stop();
+  EXPECT_EQ(actuation.Stop(), 0);
+}
+
 // tentacle-sensing replaced by another process publishing tentacle/emg/envelope (domain 67): the
 // real tentacle-control, with a stored profile, turns it into motion of the simulated servos.
 TEST(Replaceability, SensingReplacedByAnotherProcess) {
