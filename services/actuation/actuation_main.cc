@@ -184,10 +184,10 @@ class ActuationService {
         const std::uint8_t hardware = pair_->HardwareError(id);
         if (hardware != 0) {
           spdlog::warn("ID {} reports hardware error 0x{:02x}; rebooting it (its multi-turn "
-                       "position restarts within one turn: uncoil to full extension and restart "
-                       "tentacle-actuation to re-home)",
+                       "position restarts within one turn and is restored from the last reading)",
                        id, hardware);
           bus_->Reboot(id);
+          rebooted_[id == config_.coil_id() ? 0 : 1] = true;
           std::this_thread::sleep_for(std::chrono::milliseconds(100));
         }
         bus_->Write1(id, dxl::xm430::kTorqueEnable.address, 0);
@@ -290,6 +290,7 @@ class ActuationService {
       return;
     }
     const std::int64_t bus_time = transport::RealtimeNs();
+    Unwrap(states);
     if (!rest_known_) {
       // The tentacle is fully extended when actuation starts (docs/actuation.md): that is rest.
       rest_rad_ = {states[0].position_rad, states[1].position_rad};
@@ -329,6 +330,28 @@ class ActuationService {
       m.rotation_deg(static_cast<float>((states[i].position_rad - rest_rad_[i]) * sign * kRadToDeg));
       m.stop_reason(static_cast<std::uint8_t>(out.reason));
       state_writer_->Write(m, origin);
+    }
+  }
+
+  // A rebooted servo's Present Position restarts within one turn (0..360 deg), which would put
+  // the rest position, the coiling stop and the extension stop off by whole turns. The shaft
+  // barely moves while a servo is shut down, so the whole turns that bring the reading nearest
+  // the last one before the reboot are added back (right while it moved less than half a turn).
+  void Unwrap(std::array<dxl::ServoState, 2>& states) {
+    constexpr double kTurn = 2.0 * 3.14159265358979323846;
+    for (std::size_t i = 0; i < 2; ++i) {
+      double position = states[i].position_rad + turn_offset_rad_[i];
+      if (rebooted_[i] && rest_known_) {
+        const double turns = std::round((last_position_rad_[i] - position) / kTurn);
+        turn_offset_rad_[i] += turns * kTurn;
+        position += turns * kTurn;
+        spdlog::warn("ID {}: multi-turn position restored after the reboot ({:+.0f} turn(s); "
+                     "{:.1f} deg from the last reading before it)",
+                     states[i].id, turns, (position - last_position_rad_[i]) * kRadToDeg);
+      }
+      rebooted_[i] = false;
+      states[i].position_rad = position;
+      last_position_rad_[i] = position;
     }
   }
 
@@ -400,6 +423,9 @@ class ActuationService {
   std::string last_configure_error_;
   bool rest_known_ = false;
   std::array<double, 2> rest_rad_{0.0, 0.0};
+  std::array<double, 2> turn_offset_rad_{0.0, 0.0};   // whole turns a reboot took away
+  std::array<double, 2> last_position_rad_{0.0, 0.0};  // the newest reading, offset applied
+  std::array<bool, 2> rebooted_{false, false};
   double rotation_deg_ = 0.0;
   std::array<msg::MotorState, 2> samples_;
   std::chrono::steady_clock::time_point next_slow_read_{};

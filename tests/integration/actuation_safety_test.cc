@@ -12,6 +12,7 @@
 #include <functional>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -260,6 +261,73 @@ TEST(ActuationSafety, ShortServoSilenceIsNoFaultLongOneIs) {
   EXPECT_GT(faults_now(), before) << "a " << paused_ms << " ms silence was no fault";
   control.Stop();
   EXPECT_EQ(actuation.Stop(), 0);
+}
+
+// Coiled into the mechanical stop (actuation's own coiling stop set beyond it, domain 66), the
+// coiling servo overloads and shuts down. Actuation reboots it, and the reboot puts its Present
+// Position back within one turn: the rotation actuation reports afterwards must still be where
+// the tentacle is, not a turn short, or the coiling and extension stops would be off by 360 deg.
+TEST(ActuationSafety, RebootAfterAnOverloadKeepsTheRotation) {
+  const std::string dir = ::testing::TempDir() + "/actuation_overload";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream config(dir + "/actuation.txtpb");
+    config << "max_coil_deg: 720 reconnect_period_s: 0.5\n";
+  }
+  const std::string link = dir + "/dxl";
+  ChildProcess sim(BinPath("tentacle-sim-dynamixel"), {"--link", link, "--log-level", "warn"}, {},
+                   dir + "/sim.stderr");
+  ASSERT_TRUE(sim.WaitForLine([](const std::string& l) { return l.find("ready") != std::string::npos; },
+                              milliseconds(10000)));
+  ChildProcess actuation(BinPath("tentacle-actuation"),
+                         {"--device", link, "--domain", "66", "--config", dir + "/actuation.txtpb"},
+                         {}, dir + "/actuation.stderr");
+  ChildProcess control(BinPath("tentacle-demo-commander"),
+                       {"--domain", "66", "--velocity", "3.0", "--log-level", "warn"});
+  transport::NodeOptions options;
+  options.name = "overload-test";
+  options.domain_id = 66;
+  options.publish_health = false;
+  transport::Node node(options);
+  std::mutex mutex;
+  float before_fault = 0.0F;  // the newest rotation while ACTIVE before the first FAULT
+  bool faulted = false;
+  std::vector<float> after;  // rotations while ACTIVE after it
+  auto reader = node.CreateReader<msg::MotorState>(
+      transport::topic::kMotorState, [&](const msg::MotorState& m, const transport::ReceiveInfo&) {
+        if (m.motor_id() != 1) return;
+        std::lock_guard<std::mutex> lock(mutex);
+        if (m.lifecycle() == msg::ACTUATOR_FAULT) faulted = true;
+        if (m.lifecycle() != msg::ACTUATOR_ACTIVE) return;
+        if (!faulted) {
+          before_fault = m.rotation_deg();
+        } else {
+          after.push_back(m.rotation_deg());
+        }
+      });
+  EXPECT_TRUE(sim.WaitForLine(
+      [](const std::string& l) { return l.find("\"shutdown\"") != std::string::npos; },
+      milliseconds(20000)))
+      << "the servo never overloaded in the stop";
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (std::chrono::steady_clock::now() < end) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (after.size() >= 100) break;
+    }
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  control.Stop();
+  EXPECT_EQ(actuation.Stop(), 0);
+  std::lock_guard<std::mutex> lock(mutex);
+  ASSERT_TRUE(faulted) << "actuation never reported the overload as a FAULT";
+  ASSERT_GE(after.size(), 100u) << "actuation never came back ACTIVE after the reboot";
+  std::printf("rotation %.1f deg before the overload, %.1f deg after the reboot\n", before_fault,
+              after.front());
+  EXPECT_GT(before_fault, 600.0F) << "the tentacle never reached the stop";
+  EXPECT_NEAR(after.front(), before_fault, 30.0F)
+      << "the reboot moved the reported rotation by about a turn";
 }
 
 // tentacle-sensing replaced by another process publishing tentacle/emg/envelope (domain 67): the
