@@ -21,8 +21,11 @@ namespace tentacle::app {
 
 namespace {
 
-std::mutex g_stop_mutex;
-std::condition_variable g_stop_cv;
+// Never destroyed: the detached signal thread may still use them while the program's static
+// objects are destroyed at exit (ThreadSanitizer saw the condition variable destroyed after a
+// notify of that thread's).
+std::mutex& g_stop_mutex = *new std::mutex;
+std::condition_variable& g_stop_cv = *new std::condition_variable;
 std::atomic<bool> g_stop{false};
 std::once_flag g_signal_once;
 

@@ -57,6 +57,48 @@ using eprosima::fastrtps::rtps::InstanceHandle_t;
 
 namespace {
 
+// The type support of every topic: the generated one, with getKey() serialised. fastddsgen's
+// getKey() computes the key in buffers that are members of the type support, and one type
+// support serves every writer and reader of its type in the participant: a process that writes
+// and reads a keyed topic (health, in the monitor and the session) computed keys in two threads
+// at once over the same buffers (found by ThreadSanitizer on the whole rig). Everything else is
+// passed through unchanged.
+class KeyGuardedType final : public dds::TopicDataType {
+ public:
+  explicit KeyGuardedType(dds::TopicDataType* generated) : inner_(generated) {
+    setName(inner_->getName());
+    m_typeSize = inner_->m_typeSize;
+    m_isGetKeyDefined = inner_->m_isGetKeyDefined;
+    auto_fill_type_object(inner_->auto_fill_type_object());
+    auto_fill_type_information(inner_->auto_fill_type_information());
+    if (inner_->type_identifier()) type_identifier(*inner_->type_identifier());
+    if (inner_->type_object()) type_object(*inner_->type_object());
+    if (inner_->type_information()) type_information(*inner_->type_information());
+  }
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    return inner_->serialize(data, payload);
+  }
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    return inner_->deserialize(payload, data);
+  }
+  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
+    return inner_->getSerializedSizeProvider(data);
+  }
+  void* createData() override { return inner_->createData(); }
+  void deleteData(void* data) override { inner_->deleteData(data); }
+  bool getKey(void* data, InstanceHandle_t* handle, bool force_md5) override {
+    std::lock_guard<std::mutex> lock(key_mutex_);
+    return inner_->getKey(data, handle, force_md5);
+  }
+  bool is_bounded() const override { return inner_->is_bounded(); }
+  bool is_plain() const override { return inner_->is_plain(); }
+  bool construct_sample(void* memory) const override { return inner_->construct_sample(memory); }
+
+ private:
+  std::unique_ptr<dds::TopicDataType> inner_;
+  std::mutex key_mutex_;
+};
+
 std::uint64_t HandleId(const InstanceHandle_t& handle) {
   // FNV-1a over the 16 bytes of the GUID: a stable 64-bit id per writer.
   std::uint64_t hash = 1469598103934665603ULL;
@@ -294,7 +336,8 @@ struct Node::Impl {
       return found->second;
     }
     if (types.find(type_name) == types.end()) {
-      dds::TypeSupport type(static_cast<dds::TopicDataType*>(make_type_support()));
+      dds::TypeSupport type(
+          new KeyGuardedType(static_cast<dds::TopicDataType*>(make_type_support())));
       if (type.register_type(participant) != ReturnCode_t::RETCODE_OK) {
         throw TransportError("cannot register type '" + type_name + "'");
       }
