@@ -57,6 +57,16 @@ std::string CheckConfig(const tentacle::config::ActuationServiceConfig& c) {
     return "velocity_limit_rad_s: must be in (0, 24.5]";
   }
   if (c.max_consecutive_bus_errors() == 0) return "max_consecutive_bus_errors: must be >= 1";
+  if (!(c.reconnect_period_s() > 0 && c.reconnect_period_s() <= 3600)) {
+    return "reconnect_period_s: outside (0, 3600]";
+  }
+  if (!(c.slow_read_period_s() > 0 && c.slow_read_period_s() <= 60)) {
+    return "slow_read_period_s: outside (0, 60]";
+  }
+  if (!(c.command_timeout_ms() >= 0 && c.command_timeout_ms() <= 1000)) {
+    return "command_timeout_ms: outside [0, 1000] (0: the topic's deadline)";
+  }
+  if (!(c.max_coil_deg() > 0 && c.max_coil_deg() <= 3600)) return "max_coil_deg: outside (0, 3600]";
   if (!(c.bus_fault_after_ms() >= 0 && c.bus_fault_after_ms() <= 1000)) {
     return "bus_fault_after_ms: outside [0, 1000]";
   }

@@ -340,8 +340,10 @@ int main(int argc, char** argv) {
   tentacle::config::ControlServiceConfig config;
   try {
     if (!app.config_path().empty()) tentacle::config::LoadTextFile(app.config_path(), config);
+    tentacle::config::RequireInRange(config.calibration_state_period_s(),
+                                     "calibration_state_period_s", 0, 60);
   } catch (const std::exception& error) {
-    spdlog::error("{}", error.what());
+    spdlog::error("{}", tentacle::config::InFile(app.config_path(), error.what()));
     return 2;
   }
   try {

@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
     if (!app.config_path().empty()) tentacle::config::LoadTextFile(app.config_path(), config);
     FromSettings(config.detector());
   } catch (const std::exception& error) {
-    spdlog::error("{}{}", app.config_path().empty() ? "" : app.config_path() + ": ", error.what());
+    spdlog::error("{}", tentacle::config::InFile(app.config_path(), error.what()));
     return 2;
   }
   try {

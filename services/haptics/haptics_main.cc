@@ -206,11 +206,11 @@ int main(int argc, char** argv) {
     if (!app.config_path().empty()) tentacle::config::LoadTextFile(app.config_path(), config);
     if (!device.empty()) config.set_device(device);
     tentacle::haptics::ZonesConfigFromSettings(config.zones());
-    if (!(config.update_rate_hz() > 0 && config.update_rate_hz() <= 1000)) {
-      throw tentacle::config::ConfigError("update_rate_hz: outside (0, 1000]");
-    }
+    tentacle::config::RequireInRange(config.update_rate_hz(), "update_rate_hz", 0, 1000);
+    tentacle::config::RequireInRange(config.reconnect_period_s(), "reconnect_period_s", 0, 3600);
+    tentacle::config::RequireInRange(config.motor_timeout_s(), "motor_timeout_s", 0, 60);
   } catch (const std::exception& error) {
-    spdlog::error("{}{}", app.config_path().empty() ? "" : app.config_path() + ": ", error.what());
+    spdlog::error("{}", tentacle::config::InFile(app.config_path(), error.what()));
     return 2;
   }
   try {

@@ -162,8 +162,9 @@ int main(int argc, char** argv) {
     if (!app.config_path().empty()) tentacle::config::LoadTextFile(app.config_path(), config);
     if (!device.empty()) config.set_device(device);
     ChainConfig(config.chain(), config.sample_rate_hz());
+    tentacle::config::RequireInRange(config.reconnect_period_s(), "reconnect_period_s", 0, 3600);
   } catch (const std::exception& error) {
-    spdlog::error("{}{}", app.config_path().empty() ? "" : app.config_path() + ": ", error.what());
+    spdlog::error("{}", tentacle::config::InFile(app.config_path(), error.what()));
     return 2;
   }
   try {

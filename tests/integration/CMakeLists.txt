@@ -47,3 +47,8 @@ add_dependencies(detection_trials_test ${TENTACLE_RIG_EXECUTABLES})
 tentacle_cc_test(NAME tentaclectl_test SRCS tentaclectl_test.cc DEPS tentacle::test_support
   LABELS multiprocess TIMEOUT 120)
 add_dependencies(tentaclectl_test tentaclectl tentacle-sim-emg tentacle-sensing tentacle-control)
+
+tentacle_cc_test(NAME service_cli_test SRCS service_cli_test.cc DEPS tentacle::test_support
+  LABELS tool TIMEOUT 120)
+add_dependencies(service_cli_test tentacle-sensing tentacle-control tentacle-actuation
+  tentacle-detection tentacle-haptics)

@@ -2,12 +2,15 @@
 #include "tentacle/config/text_config.h"
 
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/descriptor.h>
 #include <google/protobuf/message.h>
 #include <google/protobuf/text_format.h>
 
@@ -52,6 +55,45 @@ std::string FieldOnLine(const std::string& text, int line) {
   return current.substr(begin, end - begin);
 }
 
+// The path of the first float or double field of `message` that holds NaN or an infinity
+// ("detector.k", "phases[2].duration_s"), with its value; empty when there is none.
+std::string FirstNonFinite(const google::protobuf::Message& message, const std::string& prefix) {
+  using google::protobuf::FieldDescriptor;
+  const auto* reflection = message.GetReflection();
+  std::vector<const FieldDescriptor*> fields;
+  reflection->ListFields(message, &fields);
+  for (const FieldDescriptor* field : fields) {
+    const std::string name = prefix + field->name();
+    const int count = field->is_repeated() ? reflection->FieldSize(message, field) : 1;
+    for (int i = 0; i < count; ++i) {
+      const std::string where = field->is_repeated() ? name + "[" + std::to_string(i) + "]" : name;
+      double value = 0.0;
+      switch (field->cpp_type()) {
+        case FieldDescriptor::CPPTYPE_DOUBLE:
+          value = field->is_repeated() ? reflection->GetRepeatedDouble(message, field, i)
+                                       : reflection->GetDouble(message, field);
+          break;
+        case FieldDescriptor::CPPTYPE_FLOAT:
+          value = field->is_repeated() ? reflection->GetRepeatedFloat(message, field, i)
+                                       : reflection->GetFloat(message, field);
+          break;
+        case FieldDescriptor::CPPTYPE_MESSAGE: {
+          const auto& child = field->is_repeated()
+                                  ? reflection->GetRepeatedMessage(message, field, i)
+                                  : reflection->GetMessage(message, field);
+          const std::string inner = FirstNonFinite(child, where + ".");
+          if (!inner.empty()) return inner;
+          continue;
+        }
+        default:
+          continue;
+      }
+      if (!std::isfinite(value)) return where + " is " + FormatValue(value);
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 void ParseText(const std::string& text, const std::string& source,
@@ -72,6 +114,12 @@ void ParseText(const std::string& text, const std::string& source,
       error += " (field '" + field + "' of " + message.GetTypeName() + ")";
     }
     throw ConfigError(error);
+  }
+  // Text format reads "nan" and "inf" as numbers; no setting of ours means either.
+  const std::string non_finite = FirstNonFinite(message, "");
+  if (!non_finite.empty()) {
+    throw ConfigError(source + ": " + non_finite + ", not a finite number (" +
+                      message.GetTypeName() + ")");
   }
 }
 
@@ -103,6 +151,18 @@ void SaveTextFile(const std::string& path, const google::protobuf::Message& mess
   }
   fs::rename(temporary, target, ec);
   if (ec) throw ConfigError(path + ": cannot be replaced: " + ec.message());
+}
+
+std::string InFile(const std::string& path, const std::string& what) {
+  if (path.empty() || what.rfind(path + ":", 0) == 0) return what;
+  return path + ": " + what;
+}
+
+void RequireInRange(double value, const std::string& field, double low, double high) {
+  if (!(value > low && value <= high)) {
+    throw ConfigError(field + ": " + FormatValue(value) + " is outside (" + FormatValue(low) + ", " +
+                      FormatValue(high) + "]");
+  }
 }
 
 std::string FormatValue(double value) {

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "tentacle/config/calibration.pb.h"
+#include "tentacle/config/detection_service.pb.h"
 #include "tentacle/config/text_config.h"
 
 namespace tentacle::config {
@@ -41,6 +42,30 @@ TEST(TextConfig, WrongTypeIsAnError) {
   }
   EXPECT_THROW(ParseText("method: SOMETIMES\n", "x", profile), ConfigError);
   EXPECT_THROW(ParseText("garbage {{{", "x", profile), ConfigError);
+}
+
+TEST(TextConfig, NanAndInfinityAreErrorsNamingTheField) {
+  CalibrationProfile profile;
+  for (const char* value : {"nan", "inf", "-inf", "-nan"}) {
+    try {
+      ParseText(std::string("user: \"ada\"\nrest_level: ") + value + "\n", "ada.txtpb", profile);
+      ADD_FAILURE() << value << " was accepted";
+    } catch (const ConfigError& error) {
+      const std::string what = error.what();
+      EXPECT_EQ(what.rfind("ada.txtpb: rest_level is ", 0), 0u) << what;
+      EXPECT_NE(what.find("not a finite number"), std::string::npos) << what;
+    }
+  }
+  DetectionServiceConfig detection;  // in a nested message, with its path
+  try {
+    ParseText("motor_ids: 1\ndetector { k: 4 cutoff_hz: nan }\n", "detection.txtpb", detection);
+    ADD_FAILURE() << "a nested nan was accepted";
+  } catch (const ConfigError& error) {
+    EXPECT_NE(std::string(error.what()).find("detection.txtpb: detector.cutoff_hz is nan"),
+              std::string::npos)
+        << error.what();
+  }
+  EXPECT_NO_THROW(ParseText("detector { k: 4 cutoff_hz: 3 }\n", "detection.txtpb", detection));
 }
 
 TEST(TextConfig, SaveAndLoadRoundTrip) {

@@ -35,4 +35,12 @@ std::string ToText(const google::protobuf::Message& message);
 /// ("0.3", "1e+06", "nan").
 std::string FormatValue(double value);
 
+/// An error about the config file `path` as the log says it: "path: what", unless `what` already
+/// names the file first (the loader's own errors do); `what` alone when there is no file.
+std::string InFile(const std::string& path, const std::string& what);
+
+/// Throws ConfigError "field: V is outside (low, high]" unless low < value <= high: the check of
+/// a period, timeout or rate, where zero or less would make a loop spin.
+void RequireInRange(double value, const std::string& field, double low, double high);
+
 }  // namespace tentacle::config
