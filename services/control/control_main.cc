@@ -83,7 +83,16 @@ class ControlService {
     }
     maps_.resize(channels_.size());
     map_users_.resize(channels_.size());
-    if (!config.user().empty()) LoadUser(config.user());
+    if (!config.user().empty()) {
+      LoadUser(config.user());
+    } else if (config.resume_last_user()) {
+      const std::string last = store_.ActiveUser();
+      if (!last.empty()) {
+        spdlog::info("resuming {}, the user last in use ({})", last,
+                     (store_.directory() / "active_user").string());
+        LoadUser(last);
+      }
+    }
 
     command_writer_ = node.CreateWriter<msg::VelocityCommand>(transport::topic::kVelocityCommand);
     activation_writer_ = node.CreateWriter<msg::Activation>(transport::topic::kActivation);
@@ -302,6 +311,15 @@ class ControlService {
       ready = ready && maps_[i].calibrated() && map_users_[i] == about;
     }
     s.ready(ready);
+    if (ready && config_.resume_last_user() && about != remembered_user_) {
+      try {
+        store_.RememberActiveUser(about);
+        remembered_user_ = about;
+      } catch (const std::exception& error) {
+        spdlog::warn("cannot record {} as the user in use: {}", about, error.what());
+        remembered_user_ = about;  // said once
+      }
+    }
     state_writer_->Write(s);
   }
 
@@ -314,6 +332,7 @@ class ControlService {
   std::vector<calibration::ActivationMap> maps_;
   std::vector<std::string> map_users_;  // whose profile each of maps_ is
   std::string state_user_;  // whom the published state is about: last calibration or LOAD
+  std::string remembered_user_;  // recorded in profile_dir/active_user
   std::string user_;
   std::string reason_;
   bool rejected_now_ = false;

@@ -44,8 +44,8 @@ tentacle_cc_test(NAME detection_trials_test SRCS detection_trials_test.cc
 add_dependencies(detection_trials_test ${TENTACLE_RIG_EXECUTABLES})
 
 # The operator's calibration flow: tentaclectl against the real sensing and control.
-tentacle_cc_test(NAME tentaclectl_test SRCS tentaclectl_test.cc DEPS tentacle::test_support
-  LABELS multiprocess TIMEOUT 120)
+tentacle_cc_test(NAME tentaclectl_test SRCS tentaclectl_test.cc
+  DEPS tentacle::test_support tentacle::transport LABELS multiprocess TIMEOUT 120)
 add_dependencies(tentaclectl_test tentaclectl tentacle-sim-emg tentacle-sensing tentacle-control)
 
 tentacle_cc_test(NAME service_cli_test SRCS service_cli_test.cc DEPS tentacle::test_support

@@ -6,6 +6,9 @@
 // control now has a usable profile.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +19,7 @@
 #include <vector>
 
 #include "process.h"
+#include "tentacle/transport/writer.h"
 
 namespace tentacle::testing {
 namespace {
@@ -32,6 +36,13 @@ std::string Joined(ChildProcess& process) {
   std::string all;
   for (const auto& line : process.AllLines()) all += line + "\n";
   return all;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
 }
 
 void SleepUntilNs(std::int64_t t_ns) {
@@ -109,7 +120,34 @@ TEST(Tentaclectl, CalibrateGuidesStoresRejectsAndLoads) {
   const std::string none_text = none_buffer.str();
   EXPECT_NE(none_text.find("no usable profile of nobody for channel 0"), std::string::npos)
       << none_text;
-  EXPECT_EQ(control.Stop(), 0);
+
+  // Control dies (SIGKILL) and is started again with the same config, which names no user: it
+  // resumes the user last in use (ada; the refused load of nobody changed nothing) and its
+  // activation is calibrated again without a calibration or a LOAD.
+  ASSERT_TRUE(control.Signal(SIGKILL));
+  control.Wait(milliseconds(5000));
+  EXPECT_EQ(ReadFile(dir + "/profiles/active_user"), "ada\n");
+  transport::NodeOptions options;
+  options.name = "tentaclectl-test";
+  options.domain_id = 73;
+  options.publish_health = false;
+  transport::Node node(options);
+  std::atomic<bool> calibrated{false};
+  auto activation = node.CreateReader<msg::Activation>(
+      transport::topic::kActivation, [&](const msg::Activation& a, const transport::ReceiveInfo&) {
+        if (a.calibrated()) calibrated = true;
+      });
+  ChildProcess restarted(BinPath("tentacle-control"),
+                         {"--config", dir + "/control.txtpb", "--domain", "73"}, {},
+                         dir + "/control-restarted.stderr");
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!calibrated && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  EXPECT_TRUE(calibrated) << "the restarted control is not calibrated";
+  const std::string log = ReadFile(dir + "/control-restarted.stderr");
+  EXPECT_NE(log.find("resuming ada, the user last in use"), std::string::npos) << log;
+  EXPECT_EQ(restarted.Stop(), 0);
   EXPECT_EQ(sensing.Stop(), 0);
 }
 

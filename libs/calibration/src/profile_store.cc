@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <fstream>
 #include <stdexcept>
 #include <system_error>
 #include <utility>
@@ -15,6 +16,7 @@ namespace tentacle::calibration {
 namespace {
 
 constexpr std::string_view kFilePrefix = "channel";
+constexpr const char* kActiveUserFile = "active_user";
 constexpr std::string_view kFileExtension = ".txtpb";
 
 bool IsAlnum(char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0; }
@@ -68,6 +70,29 @@ std::filesystem::path ProfileStore::Save(
   ActivationMap::FromProfile(profile);
   tentacle::config::SaveTextFile(path.string(), profile);
   return path;
+}
+
+void ProfileStore::RememberActiveUser(std::string_view user) const {
+  const std::string problem = CheckUserName(user);
+  if (!problem.empty()) throw std::invalid_argument(problem);
+  std::error_code ec;
+  std::filesystem::create_directories(directory_, ec);
+  const std::filesystem::path path = directory_ / kActiveUserFile;
+  const std::filesystem::path temporary = path.string() + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::trunc);
+    out << user << "\n";
+    if (!out) throw tentacle::config::ConfigError(temporary.string() + ": cannot be written");
+  }
+  std::filesystem::rename(temporary, path, ec);
+  if (ec) throw tentacle::config::ConfigError(path.string() + ": " + ec.message());
+}
+
+std::string ProfileStore::ActiveUser() const {
+  std::ifstream in(directory_ / kActiveUserFile);
+  std::string user;
+  if (!(in >> user) || !CheckUserName(user).empty()) return {};
+  return user;
 }
 
 tentacle::config::CalibrationProfile ProfileStore::Load(std::string_view user,

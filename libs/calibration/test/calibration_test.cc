@@ -516,6 +516,21 @@ TEST(ProfileStore, SaveAndLoadRoundTrip) {
   EXPECT_NE(text.find("method: MVC"), std::string::npos) << text;
 }
 
+TEST(ProfileStore, RemembersTheActiveUser) {
+  const std::filesystem::path dir = FreshDirectory("active");
+  ProfileStore store(dir);
+  EXPECT_EQ(store.ActiveUser(), "");  // nothing recorded yet, not even the directory
+  store.RememberActiveUser("ada");
+  EXPECT_EQ(store.ActiveUser(), "ada");
+  EXPECT_EQ(ProfileStore(dir).ActiveUser(), "ada");  // another process's store reads it
+  store.RememberActiveUser("bob");
+  EXPECT_EQ(store.ActiveUser(), "bob");
+  EXPECT_THROW(store.RememberActiveUser("../etc"), std::invalid_argument);
+  EXPECT_EQ(store.ActiveUser(), "bob");
+  std::ofstream(dir / "active_user") << "../../etc\n";  // a damaged file names nobody
+  EXPECT_EQ(store.ActiveUser(), "");
+}
+
 TEST(ProfileStore, ListsChannelsAndIgnoresStrayFiles) {
   const std::filesystem::path dir = FreshDirectory("channels");
   ProfileStore store(dir);

@@ -49,6 +49,14 @@ class ProfileStore {
   /// Channels with a stored profile for `user`, ascending (empty for a bad or unknown user).
   std::vector<std::uint32_t> Channels(std::string_view user) const;
 
+  /// Records `user` as the one whose profiles are in use (the file `active_user` in the
+  /// directory, written atomically), so that a restarted control picks them up again. Throws
+  /// std::invalid_argument for a bad user name, config::ConfigError when it cannot be written.
+  void RememberActiveUser(std::string_view user) const;
+  /// The user RememberActiveUser() recorded last; empty when none was, or the file does not
+  /// hold a valid user name.
+  std::string ActiveUser() const;
+
   const std::filesystem::path& directory() const noexcept { return directory_; }
 
  private:
