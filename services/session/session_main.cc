@@ -2,8 +2,9 @@
 // scenario the simulators play (its calibration phases, then the grasp): it asks tentacle-control
 // for the calibration at the scenario's rest/MVC phases (the same request tentaclectl sends),
 // then records what the rig does and measures it:
-//   response latency   acquisition time of the EMG sample whose activation first crosses the
-//                      threshold -> the goal velocity written on the bus (MotorState);
+//   response latency   the EMG sample whose activation first crosses the threshold (its origin
+//                      time: sensing's read of its frame) -> the goal velocity written on the
+//                      bus (MotorState);
 //   contact delay      the tentacle reaching the object's position (the scenario's
 //                      contact_motor_deg, seen in MotorState) -> the contact event;
 //   zones, tactors     from the tentacle and tactor states;
