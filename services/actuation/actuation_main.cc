@@ -109,6 +109,7 @@ class ActuationService {
     std::uint64_t overruns = 0, window_overruns = 0, window_cycles = 0;
     auto window_start = std::chrono::steady_clock::now();
     while (!app_.StopRequested()) {
+      ReportLifecycle();
       if (state_ == msg::ACTUATOR_UNCONFIGURED || state_ == msg::ACTUATOR_FAULT) {
         if (!TryConfigure()) {
           PublishIdle();
@@ -152,9 +153,22 @@ class ActuationService {
       }
     }
     Shutdown();
+    ReportLifecycle();
   }
 
  private:
+  // The lifecycle in the health samples (the monitor shows it), on every change.
+  void ReportLifecycle() {
+    if (reported_state_ == state_) return;
+    reported_state_ = state_;
+    switch (state_) {
+      case msg::ACTUATOR_UNCONFIGURED: node_.SetLifecycle("UNCONFIGURED"); break;
+      case msg::ACTUATOR_INACTIVE: node_.SetLifecycle("INACTIVE"); break;
+      case msg::ACTUATOR_ACTIVE: node_.SetLifecycle("ACTIVE"); break;
+      case msg::ACTUATOR_FAULT: node_.SetLifecycle("FAULT"); break;
+    }
+  }
+
   static GateConfig MakeGate(const tentacle::config::ActuationServiceConfig& c) {
     GateConfig g;
     const double topic_deadline_s =
@@ -431,6 +445,7 @@ class ActuationService {
   std::optional<dxl::Bus> bus_;
   std::optional<dxl::Xm430Pair> pair_;
   msg::ActuatorLifecycle state_ = msg::ACTUATOR_UNCONFIGURED;
+  std::optional<msg::ActuatorLifecycle> reported_state_;
   std::uint32_t consecutive_errors_ = 0;
   double first_error_s_ = 0.0;  // when the current run of failed cycles began
   std::string last_configure_error_;

@@ -35,7 +35,7 @@ class HapticsService {
  public:
   HapticsService(tentacle::app::App& app, const tentacle::config::HapticsServiceConfig& config,
                  transport::Node& node)
-      : app_(app), config_(config),
+      : app_(app), node_(node), config_(config),
         zones_(tentacle::haptics::ZonesConfigFromSettings(config.zones())),
         shape_model_(tentacle::geometry::ComputeDesign(tentacle::geometry::DesignParams{})),
         points_(std::clamp<int>(static_cast<int>(config.shape_points()), 2, 64), 2) {
@@ -60,6 +60,10 @@ class HapticsService {
     while (!app_.StopRequested()) {
       const double now_s = MonoS();
       if (!band_ && now_s >= next_connect_s) Connect(now_s, next_connect_s);
+      if (published_connected_ != band_.has_value()) {
+        published_connected_ = band_.has_value();
+        node_.SetLifecycle(published_connected_ ? "CONNECTED" : "UNCONNECTED");
+      }
       double rotation = 0.0;
       bool fresh = false;
       std::uint8_t stop_reason = 0;
@@ -170,6 +174,8 @@ class HapticsService {
   }
 
   tentacle::app::App& app_;
+  transport::Node& node_;
+  std::optional<bool> published_connected_;  // the lifecycle the node reports
   tentacle::config::HapticsServiceConfig config_;
   tentacle::haptics::Zones zones_;
   tentacle::geometry::ShapeModel shape_model_;

@@ -53,7 +53,8 @@ class SensingService {
  public:
   SensingService(tentacle::app::App& app, const tentacle::config::SensingServiceConfig& config,
                  transport::Node& node)
-      : app_(app), config_(config) {
+      : app_(app), node_(node), config_(config) {
+    node_.SetLifecycle("UNCONNECTED");
     raw_writer_ = node.CreateWriter<msg::EmgFrame>(transport::topic::kEmgRaw);
     envelope_writer_ = node.CreateWriter<msg::EmgEnvelope>(transport::topic::kEmgEnvelope);
   }
@@ -70,11 +71,13 @@ class SensingService {
         options.startup_timeout = std::chrono::milliseconds(config_.startup_timeout_ms());
         tentacle::board::BoardReader reader(config_.device(), options);
         spdlog::info("STREAMING from {}", config_.device());
+        node_.SetLifecycle("STREAMING");
         Stream(reader);
       } catch (const tentacle::board::BoardError& error) {
         spdlog::error("acquisition board: {}; reconnecting in {} s", error.what(),
                       config_.reconnect_period_s());
         chain_.reset();
+        node_.SetLifecycle("UNCONNECTED");
         app_.WaitFor(std::chrono::milliseconds(
             static_cast<int>(config_.reconnect_period_s() * 1000)));
       }
@@ -132,6 +135,7 @@ class SensingService {
   }
 
   tentacle::app::App& app_;
+  transport::Node& node_;
   tentacle::config::SensingServiceConfig config_;
   std::optional<tentacle::emg::MultiChannelEmgChain> chain_;
   double rate_hz_ = 0.0;

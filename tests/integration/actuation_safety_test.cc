@@ -93,6 +93,23 @@ TEST(ActuationSafety, KillingControlStopsTheMotorsAndRestartResumes) {
       BinPath("tentacle-demo-commander"),
       std::vector<std::string>{"--domain", "66", "--velocity", "1.0", "--log-level", "warn"});
   ASSERT_TRUE(wait_until(moving_now, milliseconds(20000))) << "the servos never moved";
+  // The monitor shows actuation's lifecycle.
+  EXPECT_TRUE(monitor
+                  .WaitForLine(
+                      [](const std::string& line) {
+                        auto j = nlohmann::json::parse(line, nullptr, false);
+                        if (j.is_discarded()) return false;
+                        for (const auto& p : j["processes"]) {
+                          if (p["process"] == "actuation" && p.contains("lifecycle") &&
+                              p["lifecycle"] == "ACTIVE") {
+                            return true;
+                          }
+                        }
+                        return false;
+                      },
+                      milliseconds(3000))
+                  .has_value())
+      << "the monitor never showed actuation ACTIVE";
   std::this_thread::sleep_for(milliseconds(300));
 
   const std::int64_t kill_ns = transport::RealtimeNs();
@@ -323,8 +340,8 @@ TEST(ActuationSafety, RebootAfterAnOverloadKeepsTheRotation) {
   std::lock_guard<std::mutex> lock(mutex);
   ASSERT_TRUE(faulted) << "actuation never reported the overload as a FAULT";
   ASSERT_GE(after.size(), 100u) << "actuation never came back ACTIVE after the reboot";
-  std::printf("rotation %.1f deg before the overload, %.1f deg after the reboot\n", before_fault,
-              after.front());
+  std::printf("rotation %.1f deg before the overload, %.1f deg after the reboot\n",
+              static_cast<double>(before_fault), static_cast<double>(after.front()));
   EXPECT_GT(before_fault, 600.0F) << "the tentacle never reached the stop";
   EXPECT_NEAR(after.front(), before_fault, 30.0F)
       << "the reboot moved the reported rotation by about a turn";

@@ -82,6 +82,7 @@ nlohmann::json HealthBoard::ToJson(int domain, std::int64_t now_ns) const {
     p["state"] = StateName(entry.state);
     p["alive"] = entry.state == ProcessState::kAlive;
     p["uptime_s"] = r.uptime_s;
+    if (!r.lifecycle.empty()) p["lifecycle"] = r.lifecycle;
     p["last_report_age_s"] = static_cast<double>(now_ns - entry.last_report_ns) / 1e9;
     if (entry.state == ProcessState::kGone) {
       p["gone_for_s"] = static_cast<double>(now_ns - entry.gone_since_ns) / 1e9;
@@ -166,6 +167,9 @@ std::string HealthBoard::ToTable(int domain, std::int64_t now_ns) const {
           << Pad(std::to_string(m.window_count / 2), 8, true) << Pad(Latency(m.p50_us), 9, true)
           << Pad(Latency(m.p99_us), 8, true) << Pad(Latency(m.max_us), 8, true) << "\n";
       first = false;
+    }
+    if (!r.lifecycle.empty()) {
+      out << Pad("", 16) << Pad("", 7) << "lifecycle: " << r.lifecycle << "\n";
     }
   }
   (void)now_ns;

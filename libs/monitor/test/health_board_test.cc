@@ -89,6 +89,11 @@ TEST(HealthBoard, MetricsInJsonAndTable) {
   EXPECT_EQ(json["processes"][0]["metrics"][0]["name"], "emg_to_bus");
   EXPECT_DOUBLE_EQ(json["processes"][0]["metrics"][0]["latency_us"]["p99"].get<double>(), 800.0);
   EXPECT_NE(board.ToTable(1, 0).find("metric: emg_to_bus"), std::string::npos);
+  EXPECT_FALSE(json["processes"][0].contains("lifecycle"));  // a service without one
+  r.lifecycle = "FAULT";
+  board.OnReport(r, 1, 0);
+  EXPECT_EQ(board.ToJson(1, 0)["processes"][0]["lifecycle"], "FAULT");
+  EXPECT_NE(board.ToTable(1, 0).find("lifecycle: FAULT"), std::string::npos);
 }
 
 TEST(HealthBoard, TableShowsEveryProcessAndTopic) {

@@ -9,6 +9,7 @@ void ToHealthMsg(const telemetry::ProcessHealth& health, msg::Health& out) {
   out.pid(static_cast<std::int32_t>(health.pid));
   out.uptime_s(static_cast<float>(health.uptime_s));
   out.report_interval_s(static_cast<float>(health.report_interval_s));
+  out.lifecycle(health.lifecycle.substr(0, 31));  // the IDL bound
   out.endpoints().clear();
   for (const auto& snap : health.endpoints) {
     if (out.endpoints().size() >= 64) break;  // the IDL bound
@@ -54,6 +55,7 @@ telemetry::ProcessHealth FromHealthMsg(const msg::Health& health) {
   out.pid = health.pid();
   out.uptime_s = health.uptime_s();
   out.report_interval_s = health.report_interval_s();
+  out.lifecycle = health.lifecycle();
   for (const auto& e : health.endpoints()) {
     telemetry::EndpointSnapshot snap;
     snap.topic = e.topic();

@@ -310,6 +310,7 @@ struct Node::Impl {
   std::vector<detail::WriterCore*> writers;
   std::vector<detail::ReaderCore*> readers;
   std::int64_t last_report_mono_ns = 0;
+  std::string lifecycle;  // under registry_mutex
   // Fast DDS data sharing (samples handed over in shared memory, bypassing every transport) is
   // kept only with the same-host transports (local, shm). With udp or loopback, or when an XML
   // participant profile chooses the transports (the multi-host rigs), the data takes the
@@ -784,6 +785,7 @@ void HealthReporter::Publish(std::int64_t mono_ns) {
   report.report_interval_s = static_cast<double>(period.count()) / 1000.0;
   report.endpoints = node->Snapshot();
   report.metrics = node->MetricSnapshots();
+  report.lifecycle = node->Lifecycle();
   msg::Health health;
   ToHealthMsg(report, health);
   writer->Write(&health, 0);
@@ -906,6 +908,16 @@ LatencyMetric& Node::Metric(const std::string& name) {
   }
   impl_->metrics.push_back(std::make_unique<WindowMetric>(name));
   return *impl_->metrics.back();
+}
+
+void Node::SetLifecycle(const std::string& state) {
+  std::lock_guard<std::mutex> lock(impl_->registry_mutex);
+  impl_->lifecycle = state;
+}
+
+std::string Node::Lifecycle() {
+  std::lock_guard<std::mutex> lock(impl_->registry_mutex);
+  return impl_->lifecycle;
 }
 
 std::vector<telemetry::MetricSnapshot> Node::MetricSnapshots() {

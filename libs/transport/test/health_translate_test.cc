@@ -13,6 +13,7 @@ TEST(HealthTranslate, RoundTripKeepsEveryField) {
   in.pid = 4242;
   in.uptime_s = 12.5;
   in.report_interval_s = 1.0;
+  in.lifecycle = "STREAMING";
   telemetry::EndpointSnapshot e;
   e.topic = "tentacle/emg/raw";
   e.role = telemetry::EndpointRole::kReader;
@@ -55,6 +56,7 @@ TEST(HealthTranslate, RoundTripKeepsEveryField) {
   EXPECT_EQ(out.metrics[0].total, 5000u);
   EXPECT_EQ(out.process, "sensing");
   EXPECT_EQ(out.host, "board");
+  EXPECT_EQ(out.lifecycle, "STREAMING");
   EXPECT_EQ(out.pid, 4242);
   EXPECT_DOUBLE_EQ(out.uptime_s, 12.5);
   ASSERT_EQ(out.endpoints.size(), 2u);

@@ -45,6 +45,7 @@ struct ProcessHealth {
   double report_interval_s = 1.0;
   std::vector<EndpointSnapshot> endpoints;
   std::vector<MetricSnapshot> metrics;
+  std::string lifecycle;  ///< a hardware service's lifecycle state; empty for the others
 };
 
 /// What a reader knows about one received sample, passed to the callback with it.

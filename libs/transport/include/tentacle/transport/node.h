@@ -115,6 +115,11 @@ class Node {
   /// Figures of every endpoint that reports health, as the next health sample will carry them.
   std::vector<EndpointSnapshot> Snapshot();
 
+  /// The lifecycle state of a hardware service ("UNCONNECTED", "ACTIVE", ...), carried by every
+  /// health sample from the next one on and shown by the monitor. Thread-safe.
+  void SetLifecycle(const std::string& state);
+  std::string Lifecycle();
+
   /// A named latency metric owned by the node (the same name returns the same metric).
   LatencyMetric& Metric(const std::string& name);
   std::vector<telemetry::MetricSnapshot> MetricSnapshots();
