@@ -188,38 +188,58 @@ TEST(ActuationSafety, KillingControlStopsTheMotorsAndRestartResumes) {
   EXPECT_EQ(actuation.Stop(), 0);
 }
 
+// The simulated servos, tentacle-actuation with `config_text` as its config and a stand-in
+// control commanding `velocity`, on domain 66 in a fresh `dir`; and a node to watch them.
+struct ServoRig {
+  ServoRig(const std::string& name, const std::string& config_text, const std::string& velocity)
+      : dir(::testing::TempDir() + "/" + name) {
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir + "/actuation.txtpb") << config_text << "\n";
+    const std::string link = dir + "/dxl";
+    sim = std::make_unique<ChildProcess>(BinPath("tentacle-sim-dynamixel"),
+                                         std::vector<std::string>{"--link", link, "--log-level",
+                                                                  "warn"},
+                                         std::vector<std::string>{}, dir + "/sim.stderr");
+    ready = sim->WaitForLine(
+                   [](const std::string& l) { return l.find("ready") != std::string::npos; },
+                   milliseconds(10000))
+                .has_value();
+    actuation = std::make_unique<ChildProcess>(
+        BinPath("tentacle-actuation"),
+        std::vector<std::string>{"--device", link, "--domain", "66", "--config",
+                                 dir + "/actuation.txtpb"},
+        std::vector<std::string>{}, dir + "/actuation.stderr");
+    control = std::make_unique<ChildProcess>(
+        BinPath("tentacle-demo-commander"),
+        std::vector<std::string>{"--domain", "66", "--velocity", velocity, "--log-level", "warn"});
+    transport::NodeOptions options;
+    options.name = name;
+    options.domain_id = 66;
+    options.publish_health = false;
+    node = std::make_unique<transport::Node>(options);
+  }
+  std::string dir;
+  std::unique_ptr<ChildProcess> sim, actuation, control;
+  std::unique_ptr<transport::Node> node;
+  bool ready = false;
+};
+
 // The servos fall silent (the simulator stopped with SIGSTOP, domain 66). A silence shorter than
 // bus_fault_after_ms is a run of bus errors and no fault: torque stays on and the tentacle goes on
 // moving. A longer one is a FAULT (torque off); when the servos answer again actuation
 // reconfigures them and the motion resumes.
 TEST(ActuationSafety, ShortServoSilenceIsNoFaultLongOneIs) {
-  const std::string dir = ::testing::TempDir() + "/actuation_silence";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
   constexpr double kFaultAfterMs = 100.0;
-  {
-    std::ofstream config(dir + "/actuation.txtpb");
-    config << "bus_fault_after_ms: " << kFaultAfterMs << " reconnect_period_s: 0.5\n";
-  }
-  const std::string link = dir + "/dxl";
-  ChildProcess sim(BinPath("tentacle-sim-dynamixel"), {"--link", link, "--log-level", "warn"}, {},
-                   dir + "/sim.stderr");
-  ASSERT_TRUE(sim.WaitForLine([](const std::string& l) { return l.find("ready") != std::string::npos; },
-                              milliseconds(10000)));
-  ChildProcess actuation(BinPath("tentacle-actuation"),
-                         {"--device", link, "--domain", "66", "--config", dir + "/actuation.txtpb"},
-                         {}, dir + "/actuation.stderr");
-  ChildProcess control(BinPath("tentacle-demo-commander"),
-                       {"--domain", "66", "--velocity", "1.0", "--log-level", "warn"});
-  transport::NodeOptions options;
-  options.name = "silence-test";
-  options.domain_id = 66;
-  options.publish_health = false;
-  transport::Node node(options);
+  ServoRig rig("actuation_silence",
+               "bus_fault_after_ms: " + std::to_string(kFaultAfterMs) + " reconnect_period_s: 0.5",
+               "1.0");
+  ASSERT_TRUE(rig.ready) << "the simulated servos never came up";
+  ChildProcess& sim = *rig.sim;
   std::mutex mutex;
   int faults = 0;           // MotorState samples in FAULT
   bool moving = false;      // the newest sample: ACTIVE with a nonzero goal
-  auto reader = node.CreateReader<msg::MotorState>(
+  auto reader = rig.node->CreateReader<msg::MotorState>(
       transport::topic::kMotorState, [&](const msg::MotorState& m, const transport::ReceiveInfo&) {
         if (m.motor_id() != 1) return;
         std::lock_guard<std::mutex> lock(mutex);
@@ -276,8 +296,8 @@ TEST(ActuationSafety, ShortServoSilenceIsNoFaultLongOneIs) {
   std::printf("servos silent %.1f ms\n", paused_ms);
   EXPECT_TRUE(wait_moving(milliseconds(5000))) << "the motion never resumed after the fault";
   EXPECT_GT(faults_now(), before) << "a " << paused_ms << " ms silence was no fault";
-  control.Stop();
-  EXPECT_EQ(actuation.Stop(), 0);
+  rig.control->Stop();
+  EXPECT_EQ(rig.actuation->Stop(), 0);
 }
 
 // Coiled into the mechanical stop (actuation's own coiling stop set beyond it, domain 66), the
@@ -285,33 +305,14 @@ TEST(ActuationSafety, ShortServoSilenceIsNoFaultLongOneIs) {
 // Position back within one turn: the rotation actuation reports afterwards must still be where
 // the tentacle is, not a turn short, or the coiling and extension stops would be off by 360 deg.
 TEST(ActuationSafety, RebootAfterAnOverloadKeepsTheRotation) {
-  const std::string dir = ::testing::TempDir() + "/actuation_overload";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  {
-    std::ofstream config(dir + "/actuation.txtpb");
-    config << "max_coil_deg: 720 reconnect_period_s: 0.5\n";
-  }
-  const std::string link = dir + "/dxl";
-  ChildProcess sim(BinPath("tentacle-sim-dynamixel"), {"--link", link, "--log-level", "warn"}, {},
-                   dir + "/sim.stderr");
-  ASSERT_TRUE(sim.WaitForLine([](const std::string& l) { return l.find("ready") != std::string::npos; },
-                              milliseconds(10000)));
-  ChildProcess actuation(BinPath("tentacle-actuation"),
-                         {"--device", link, "--domain", "66", "--config", dir + "/actuation.txtpb"},
-                         {}, dir + "/actuation.stderr");
-  ChildProcess control(BinPath("tentacle-demo-commander"),
-                       {"--domain", "66", "--velocity", "3.0", "--log-level", "warn"});
-  transport::NodeOptions options;
-  options.name = "overload-test";
-  options.domain_id = 66;
-  options.publish_health = false;
-  transport::Node node(options);
+  ServoRig rig("actuation_overload", "max_coil_deg: 720 reconnect_period_s: 0.5", "3.0");
+  ASSERT_TRUE(rig.ready) << "the simulated servos never came up";
+  ChildProcess& sim = *rig.sim;
   std::mutex mutex;
   float before_fault = 0.0F;  // the newest rotation while ACTIVE before the first FAULT
   bool faulted = false;
   std::vector<float> after;  // rotations while ACTIVE after it
-  auto reader = node.CreateReader<msg::MotorState>(
+  auto reader = rig.node->CreateReader<msg::MotorState>(
       transport::topic::kMotorState, [&](const msg::MotorState& m, const transport::ReceiveInfo&) {
         if (m.motor_id() != 1) return;
         std::lock_guard<std::mutex> lock(mutex);
@@ -335,8 +336,8 @@ TEST(ActuationSafety, RebootAfterAnOverloadKeepsTheRotation) {
     }
     std::this_thread::sleep_for(milliseconds(10));
   }
-  control.Stop();
-  EXPECT_EQ(actuation.Stop(), 0);
+  rig.control->Stop();
+  EXPECT_EQ(rig.actuation->Stop(), 0);
   std::lock_guard<std::mutex> lock(mutex);
   ASSERT_TRUE(faulted) << "actuation never reported the overload as a FAULT";
   ASSERT_GE(after.size(), 100u) << "actuation never came back ACTIVE after the reboot";
