@@ -180,7 +180,6 @@ class ActuationService {
     g.velocity_limit_rad_s = c.velocity_limit_rad_s();
     g.coil_servo_sign = c.coil_servo_sign();
     g.release_servo_sign = c.release_servo_sign();
-    g.deceleration_rad_s2 = c.profile_acceleration_rad_s2();  // the servos' ramp, both ways
     return g;
   }
 
@@ -290,7 +289,6 @@ class ActuationService {
     in.control_alive = command_reader_->alive_writers() > 0;
     in.active = state_ == msg::ACTUATOR_ACTIVE;
     in.rotation_deg = rest_known_ ? rotation_deg_ : 0.0;
-    in.present_velocity_rad_s = present_velocity_rad_s_;
     const auto out = gate_.Update(in);
     const std::int64_t write_time = transport::RealtimeNs();
     std::array<dxl::ServoState, 2> states{};
@@ -323,7 +321,6 @@ class ActuationService {
       rest_known_ = true;
     }
     rotation_deg_ = (states[0].position_rad - rest_rad_[0]) * config_.coil_servo_sign() * kRadToDeg;
-    present_velocity_rad_s_ = states[0].velocity_rad_s * config_.coil_servo_sign();
     if (out.reason == StopReason::kNone && command_count != last_recorded_command_) {
       // The first bus write carrying this command: EMG sample acquired -> goal on the bus.
       bus_metric_.Record(static_cast<double>(write_time - command.origin_time_ns) / 1e3);
@@ -455,7 +452,6 @@ class ActuationService {
   std::array<double, 2> last_position_rad_{0.0, 0.0};  // the newest reading, offset applied
   std::array<bool, 2> rebooted_{false, false};
   double rotation_deg_ = 0.0;
-  double present_velocity_rad_s_ = 0.0;  // coiling rate of the newest reading, > 0 coils
   std::array<msg::MotorState, 2> samples_;
   std::chrono::steady_clock::time_point next_slow_read_{};
   std::size_t slow_index_ = 0;

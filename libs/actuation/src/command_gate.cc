@@ -6,11 +6,6 @@
 #include <stdexcept>
 
 namespace tentacle::actuation {
-namespace {
-
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
-
-}  // namespace
 
 const char* StopReasonName(StopReason reason) {
   switch (reason) {
@@ -37,9 +32,6 @@ std::string GateConfig::Validate() const {
   if (!positive(velocity_limit_rad_s)) return "velocity_limit_rad_s must be positive";
   if (std::abs(coil_servo_sign) != 1) return "coil_servo_sign must be +1 or -1";
   if (std::abs(release_servo_sign) != 1) return "release_servo_sign must be +1 or -1";
-  if (!std::isfinite(deceleration_rad_s2) || deceleration_rad_s2 < 0) {
-    return "deceleration_rad_s2 must be finite and >= 0";
-  }
   return {};
 }
 
@@ -64,17 +56,8 @@ GateOutput CommandGate::Update(const GateInput& in) const noexcept {
   double v = in.command.velocity_rad_s;
   if (!std::isfinite(v) || v == 0.0) return stop(StopReason::kNoCommand);
   if (!std::isfinite(in.rotation_deg)) return stop(StopReason::kNotActive);
-  // Where the tentacle comes to rest if the goal went to zero now: the servos ramp down at
-  // their deceleration from the present speed (an unknown speed counts as none).
-  const double present = std::isfinite(in.present_velocity_rad_s) ? in.present_velocity_rad_s : 0.0;
-  const double stopping_deg =
-      config_.deceleration_rad_s2 > 0
-          ? present * std::abs(present) / (2.0 * config_.deceleration_rad_s2) * kRadToDeg
-          : 0.0;
-  if (v > 0 && in.rotation_deg + std::max(stopping_deg, 0.0) >= config_.max_coil_deg) {
-    return stop(StopReason::kMaxCoiling);
-  }
-  if (v < 0 && in.rotation_deg + std::min(stopping_deg, 0.0) <= config_.extension_tolerance_deg) {
+  if (v > 0 && in.rotation_deg >= config_.max_coil_deg) return stop(StopReason::kMaxCoiling);
+  if (v < 0 && in.rotation_deg <= config_.extension_tolerance_deg) {
     return stop(StopReason::kFullExtension);
   }
   v = std::clamp(v, -config_.velocity_limit_rad_s, config_.velocity_limit_rad_s);

@@ -68,45 +68,6 @@ TEST(CommandGate, EveryStopReason) {
   }
 }
 
-TEST(CommandGate, StopsAStoppingDistanceBeforeEachEnd) {
-  GateConfig config;
-  config.deceleration_rad_s2 = 20.0;
-  CommandGate gate(config);
-  // At 5 rad/s the servos need 5^2 / (2 * 20) = 0.625 rad = 35.8 deg to stop.
-  GateInput in = Moving(5.0);
-  in.present_velocity_rad_s = 5.0;
-  in.rotation_deg = 600.0 - 36.0;
-  EXPECT_EQ(gate.Update(in).reason, StopReason::kNone);
-  in.rotation_deg = 600.0 - 35.5;
-  EXPECT_EQ(gate.Update(in).reason, StopReason::kMaxCoiling);
-  // Slower, closer: at 1 rad/s 1.4 deg.
-  in.present_velocity_rad_s = 1.0;
-  in.rotation_deg = 598.0;
-  EXPECT_EQ(gate.Update(in).reason, StopReason::kNone);
-  in.rotation_deg = 598.7;
-  EXPECT_EQ(gate.Update(in).reason, StopReason::kMaxCoiling);
-  // Uncoiling towards rest, mirrored; the distance is the direction of travel's only.
-  in = Moving(-5.0);
-  in.present_velocity_rad_s = -5.0;
-  in.rotation_deg = 37.0;
-  EXPECT_EQ(gate.Update(in).reason, StopReason::kNone);
-  in.rotation_deg = 36.5;
-  EXPECT_EQ(gate.Update(in).reason, StopReason::kFullExtension);
-  in.present_velocity_rad_s = 5.0;  // still coiling while asked to uncoil: no distance ahead
-  in.rotation_deg = 10.0;
-  EXPECT_EQ(gate.Update(in).reason, StopReason::kNone);
-  // Without a deceleration (or a known speed) the stops are where they are.
-  CommandGate instant(GateConfig{});
-  in = Moving(5.0);
-  in.present_velocity_rad_s = 5.0;
-  in.rotation_deg = 599.0;
-  EXPECT_EQ(instant.Update(in).reason, StopReason::kNone);
-  in.present_velocity_rad_s = std::nan("");
-  EXPECT_EQ(gate.Update(in).reason, StopReason::kNone);
-  config.deceleration_rad_s2 = -1.0;
-  EXPECT_EQ(config.Validate().rfind("deceleration_rad_s2", 0), 0u);
-}
-
 TEST(CommandGate, StoppedOutputsAreZero) {
   CommandGate gate(GateConfig{});
   GateInput in = Moving(3.0);

@@ -31,10 +31,6 @@ struct GateConfig {
   /// servo's that pays its cable out, as mounted (mirror-image mounting: opposite signs).
   int coil_servo_sign = 1;
   int release_servo_sign = -1;
-  /// How fast the servos slow down once the goal is zero (their Profile Acceleration); 0: at
-  /// once. The stops then cut the goal a stopping distance early, v^2 / (2 a) at the present
-  /// speed, so that the tentacle comes to rest at the stop, not past it.
-  double deceleration_rad_s2 = 0.0;
 
   /// Empty when valid, otherwise the offending field.
   std::string Validate() const;
@@ -53,7 +49,6 @@ struct GateInput {
   bool control_alive = false;
   bool active = false;          ///< lifecycle ACTIVE (torque on)
   double rotation_deg = 0.0;    ///< coiling rotation since rest
-  double present_velocity_rad_s = 0.0;  ///< the coiling rate the servos report, > 0 coils
 };
 
 struct GateOutput {
