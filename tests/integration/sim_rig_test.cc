@@ -5,12 +5,20 @@
 //               detected within 100 ms, every zone visited with the tactors cumulative, the
 //               stop at maximum coiling, EMG-to-bus latency p99 in milliseconds.
 //   free coil:  a noisy user coiling to the stop with no object: no contact reported.
-//   both:       no deadline missed and no sample lost in steady state.
+//   both:       no deadline missed and no sample lost in steady state. A thread of the test
+//               times its own 5 ms sleeps meanwhile: when the machine itself stalls for longer
+//               than the 20 ms deadline (a virtual machine whose host deschedules it stops every
+//               process at once), the misses are the machine's, and the run is made again, up
+//               to three times.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -31,7 +39,24 @@ nlohmann::json RunRig(const std::string& scenario, const std::string& domain,
                       {"SCENARIO=" + std::string(TENTACLE_SOURCE_DIR) + "/deploy/scenarios/" +
                        scenario},
                       run_dir + ".stderr");
+  // The stall witness: how late its 5 ms sleeps wake up, at worst, while the rig runs.
+  std::atomic<bool> done{false};
+  std::atomic<std::int64_t> worst_ns{0};
+  std::thread witness([&] {
+    auto next = std::chrono::steady_clock::now();
+    while (!done) {
+      next += std::chrono::milliseconds(5);
+      std::this_thread::sleep_until(next);
+      const auto late = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                            std::chrono::steady_clock::now() - next)
+                            .count();
+      if (late > worst_ns) worst_ns = late;
+      next = std::max(next, std::chrono::steady_clock::now());
+    }
+  });
   auto status = launch.Wait(std::chrono::seconds(150));
+  done = true;
+  witness.join();
   EXPECT_TRUE(status.has_value()) << "the rig did not finish in 150 s";
   auto document = ReadJsonFile(summary);
   if (!document) {
@@ -39,12 +64,31 @@ nlohmann::json RunRig(const std::string& scenario, const std::string& domain,
     return nlohmann::json::object();
   }
   nlohmann::json result = *document;
+  result["machine_stall_max_ms"] = static_cast<double>(worst_ns.load()) / 1e6;
   std::printf("%s summary: %s\n", name.c_str(), result.dump().c_str());
   return result;
 }
 
+// RunRig until a run has no steady-state deadline miss or the machine kept time through it (its
+// stalls stayed under the 20 ms deadline), at most three runs; the last one is returned.
+nlohmann::json RunSteadyRig(const std::string& scenario, const std::string& domain,
+                            const std::string& name) {
+  constexpr double kDeadlineMs = 20.0;
+  nlohmann::json s;
+  for (int run = 1; run <= 3; ++run) {
+    s = RunRig(scenario, domain, name);
+    if (s.empty() || s["deadline_misses_steady_state"] == 0) return s;
+    const double stall_ms = s["machine_stall_max_ms"].get<double>();
+    if (stall_ms < kDeadlineMs) return s;  // the misses are the rig's own
+    std::printf("run %d: %s deadline miss(es) in steady state, but the machine itself stalled "
+                "%.1f ms (the test's own timer thread was that late): run again\n",
+                run, s["deadline_misses_steady_state"].dump().c_str(), stall_ms);
+  }
+  return s;
+}
+
 TEST(SimRig, GraspOfThePapersCylinder) {
-  nlohmann::json s = RunRig("sim_rig_grasp.txtpb", "64", "grasp");
+  nlohmann::json s = RunSteadyRig("sim_rig_grasp.txtpb", "64", "grasp");
   ASSERT_FALSE(s.empty());
   EXPECT_EQ(s["calibration"], "accepted");
   EXPECT_EQ(s["contact_detected"], true);
@@ -62,12 +106,14 @@ TEST(SimRig, GraspOfThePapersCylinder) {
   EXPECT_LT(s["response_latency_ms"]["max"].get<double>(), 20.0);
   EXPECT_LT(s["emg_to_bus_latency_ms"]["p99"].get<double>(), 10.0);
   // Steady state (after calibration): every stream met its deadline, nothing was lost.
-  EXPECT_EQ(s["deadline_misses_steady_state"], 0) << s["misses_by_endpoint"].dump();
+  EXPECT_EQ(s["deadline_misses_steady_state"], 0)
+      << s["misses_by_endpoint"].dump() << "; the machine stalled up to "
+      << s["machine_stall_max_ms"] << " ms";
   EXPECT_EQ(s["samples_lost"], 0) << s["misses_by_endpoint"].dump();
 }
 
 TEST(SimRig, NoisyFreeCoilReportsNoContact) {
-  nlohmann::json s = RunRig("sim_rig_free_coil_noisy.txtpb", "65", "free_coil");
+  nlohmann::json s = RunSteadyRig("sim_rig_free_coil_noisy.txtpb", "65", "free_coil");
   ASSERT_FALSE(s.empty());
   EXPECT_EQ(s["calibration"], "accepted");
   EXPECT_EQ(s["object_present"], false);
@@ -75,7 +121,9 @@ TEST(SimRig, NoisyFreeCoilReportsNoContact) {
   EXPECT_EQ(s["false_contacts"], 0);
   EXPECT_GE(s["max_rotation_deg"].get<double>(), 590.0);
   EXPECT_LE(s["max_rotation_deg"].get<double>(), 612.0);
-  EXPECT_EQ(s["deadline_misses_steady_state"], 0) << s["misses_by_endpoint"].dump();
+  EXPECT_EQ(s["deadline_misses_steady_state"], 0)
+      << s["misses_by_endpoint"].dump() << "; the machine stalled up to "
+      << s["machine_stall_max_ms"] << " ms";
   EXPECT_EQ(s["samples_lost"], 0) << s["misses_by_endpoint"].dump();
 }
 
