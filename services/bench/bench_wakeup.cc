@@ -5,14 +5,12 @@
 // deadline of a stream published from such a loop: a topic deadline shorter than the machine's
 // worst wake-up delay is missed by any implementation (docs/transport.md, "Deadlines").
 // Optionally under SCHED_FIFO (--fifo-priority, needs CAP_SYS_NICE). Prints one JSON line.
-#include <sched.h>
 #include <time.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -20,6 +18,7 @@
 #include <spdlog/spdlog.h>
 
 #include "tentacle/app/app.h"
+#include "tentacle/app/realtime.h"
 
 namespace {
 
@@ -57,14 +56,8 @@ int main(int argc, char** argv) {
     spdlog::error("--fifo-priority must be 0-99, got {}", fifo_priority);
     return 2;
   }
-  if (fifo_priority > 0) {
-    sched_param param{};
-    param.sched_priority = fifo_priority;
-    if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
-      spdlog::error("SCHED_FIFO priority {} refused: {}", fifo_priority, std::strerror(errno));
-      return 1;
-    }
-  }
+  // A measurement under the default scheduler is no measurement of SCHED_FIFO: refused, stop.
+  if (!tentacle::app::EnterRealtime(fifo_priority, "wake-up timer")) return 1;
   const auto period_ns = static_cast<std::int64_t>(1e9 / rate_hz);
   const auto count = static_cast<std::size_t>(duration_s * rate_hz);
   std::vector<std::int64_t> lateness_ns;
