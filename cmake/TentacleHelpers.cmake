@@ -2,7 +2,8 @@
 #
 #   tentacle_cc_library(NAME name SRCS ... [HDRS_DIR dir] DEPS ...)   -> tentacle::name
 #   tentacle_cc_binary(NAME name SRCS ... DEPS ...)                    -> executable `name`
-#   tentacle_cc_test(NAME name SRCS ... DEPS ... [LABELS ...] [TIMEOUT s] [RUN_SERIAL])
+#   tentacle_cc_test(NAME name SRCS ... DEPS ... [LABELS ...] [TIMEOUT s] [RUN_SERIAL]
+#                    [RESOURCE_LOCK name])   RESOURCE_LOCK rig: a whole-rig test, never two at once
 #   tentacle_cc_benchmark(NAME name SRCS ... DEPS ...)
 
 set(TENTACLE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
@@ -33,7 +34,7 @@ function(tentacle_cc_binary)
 endfunction()
 
 function(tentacle_cc_test)
-  cmake_parse_arguments(ARG "RUN_SERIAL" "NAME;TIMEOUT" "SRCS;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "RUN_SERIAL" "NAME;TIMEOUT;RESOURCE_LOCK" "SRCS;DEPS;LABELS" ${ARGN})
   if(NOT TENTACLE_BUILD_TESTS)
     return()
   endif()
@@ -61,6 +62,9 @@ function(tentacle_cc_test)
   endif()
   if(ARG_RUN_SERIAL)
     set_tests_properties(${ARG_NAME} PROPERTIES RUN_SERIAL TRUE)
+  endif()
+  if(ARG_RESOURCE_LOCK)
+    set_tests_properties(${ARG_NAME} PROPERTIES RESOURCE_LOCK ${ARG_RESOURCE_LOCK})
   endif()
 endfunction()
 

@@ -355,6 +355,8 @@ class ControlService {
 int main(int argc, char** argv) {
   tentacle::app::App app("tentacle-control",
                          "Calibration, activation and the velocity command from the EMG envelope.");
+  // The activation path runs in Fast DDS's listener of the envelope (docs/realtime.md).
+  app.UseRealtime(65, /*has_loop=*/false);
   if (auto code = app.Parse(argc, argv)) return *code;
   tentacle::config::ControlServiceConfig config;
   try {

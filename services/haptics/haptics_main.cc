@@ -15,6 +15,7 @@
 #include <spdlog/spdlog.h>
 
 #include "tentacle/app/app.h"
+#include "tentacle/app/realtime.h"
 #include "tentacle/band/driver.h"
 #include "tentacle/config/haptics_service.pb.h"
 #include "tentacle/config/text_config.h"
@@ -53,6 +54,7 @@ class HapticsService {
   }
 
   void Run() {
+    app_.EnterLoopRealtime("band update");
     const auto period = std::chrono::nanoseconds(
         static_cast<std::int64_t>(1e9 / config_.update_rate_hz()));
     auto next = std::chrono::steady_clock::now();
@@ -96,6 +98,7 @@ class HapticsService {
       driver.device = config_.device();
       driver.baud = static_cast<int>(config_.baud());
       driver.tactor_count = zones_.config().tactor_count;
+      tentacle::app::LowerSerialLatency(config_.device());
       band_.emplace(driver);
       spdlog::info("CONNECTED to the tactor band on {} ({} tactors, heartbeat timeout {} ms)",
                    config_.device(), band_->info().tactor_count,
@@ -206,6 +209,7 @@ int main(int argc, char** argv) {
   std::string device;
   app.flags().AddString("device", "serial port of the device (overrides the config's device)",
                         &device);
+  app.UseRealtime(55, /*has_loop=*/true);  // docs/realtime.md
   if (auto code = app.Parse(argc, argv)) return *code;
   tentacle::config::HapticsServiceConfig config;
   try {

@@ -3,19 +3,23 @@
 // (or when the manifest's session service ends, e.g. a scripted grasp).
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include <spdlog/spdlog.h>
 
 #include "tentacle/app/app.h"
+#include "tentacle/app/realtime.h"
 #include "tentacle/config/launch.pb.h"
 #include "tentacle/config/text_config.h"
+#include "tentacle/launch/kernel_workers.h"
 #include "tentacle/launch/supervisor.h"
 
 namespace fs = std::filesystem;
@@ -134,6 +138,18 @@ int main(int argc, char** argv) {
     }
     spdlog::info("{}: {} service(s){} on domain {}, run folder {}", manifest.name(),
                  services.size(), host.empty() ? "" : " of host " + host, domain, run_dir);
+    std::optional<tentacle::launch::KernelWorkerBoost> workers;
+    if (manifest.realtime() && manifest.kernel_worker_priority() > 0 &&
+        !tentacle::app::RealtimeDisabledByEnvironment()) {
+      workers.emplace(static_cast<int>(std::min(manifest.kernel_worker_priority(), 99u)));
+      if (!workers->problem().empty()) {
+        spdlog::warn("kernel workers stay under the default scheduler: {} (docs/realtime.md)",
+                     workers->problem());
+      } else {
+        spdlog::info("kernel workers (tty receive path) at SCHED_FIFO {}: {} thread(s)",
+                     manifest.kernel_worker_priority(), workers->raised());
+      }
+    }
     std::mutex out_mutex;
     tentacle::launch::Supervisor supervisor(std::move(services), [&](const std::string& line) {
       std::lock_guard<std::mutex> lock(out_mutex);

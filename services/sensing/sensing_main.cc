@@ -59,16 +59,16 @@ class SensingService {
     envelope_writer_ = node.CreateWriter<msg::EmgEnvelope>(transport::topic::kEmgEnvelope);
   }
 
-  void Run(int rt_priority) {
-    // The board reader only: Fast DDS's threads, started with the node, keep the default
-    // scheduler.
-    tentacle::app::EnterRealtime(rt_priority, "board reader");
+  void Run() {
+    // The board reader and the EMG chain; Fast DDS's threads run below it (docs/realtime.md).
+    app_.EnterLoopRealtime("board reader");
     while (!app_.StopRequested()) {
       try {
         tentacle::board::BoardReaderOptions options;
         options.baud = static_cast<int>(config_.baud());
         options.silence_timeout = std::chrono::milliseconds(config_.silence_timeout_ms());
         options.startup_timeout = std::chrono::milliseconds(config_.startup_timeout_ms());
+        tentacle::app::LowerSerialLatency(config_.device());
         tentacle::board::BoardReader reader(config_.device(), options);
         spdlog::info("STREAMING from {}", config_.device());
         node_.SetLifecycle("STREAMING");
@@ -153,14 +153,8 @@ int main(int argc, char** argv) {
   std::string device;
   app.flags().AddString("device", "serial port of the device (overrides the config's device)",
                         &device);
-  int rt_priority = 0;
-  tentacle::app::AddRealtimeFlag(app.flags(), &rt_priority);
+  app.UseRealtime(70, /*has_loop=*/true);  // docs/realtime.md
   if (auto code = app.Parse(argc, argv)) return *code;
-  if (const std::string problem = tentacle::app::CheckRealtimePriority(rt_priority);
-      !problem.empty()) {
-    spdlog::error("{}", problem);
-    return 2;
-  }
   tentacle::config::SensingServiceConfig config;
   try {
     if (!app.config_path().empty()) tentacle::config::LoadTextFile(app.config_path(), config);
@@ -174,7 +168,7 @@ int main(int argc, char** argv) {
   try {
     transport::Node node(app.NodeOptions());
     SensingService service(app, config, node);
-    service.Run(rt_priority);
+    service.Run();
   } catch (const std::exception& error) {
     spdlog::error("{}", error.what());
     return 1;

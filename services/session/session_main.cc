@@ -93,6 +93,9 @@ int main(int argc, char** argv) {
                         "rotation_deg,stop_reason,present_velocity; "
                         "tentacle-detect reads it)",
                         &motor_csv);
+  // The session measures the loop: its readers run below every service (docs/realtime.md), so a
+  // busy machine does not make it miss what the rig did.
+  app.UseRealtime(30, /*has_loop=*/false);
   if (auto code = app.Parse(argc, argv)) return *code;
   tentacle::config::Scenario scenario;
   try {

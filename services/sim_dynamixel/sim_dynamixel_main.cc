@@ -268,7 +268,7 @@ int Main(int argc, char** argv) {
   int baud = 1'000'000;
   int firmware = 46;
   int seed = 0;
-  int rt_priority = 0;
+  int rt_priority = 80;  // a hardware stand-in: above every service (docs/realtime.md)
   bool help = false;
   app::Flags flags;
   flags.AddString("link", "create this symlink to the pty (e.g. /tmp/tentacle/dxl)", &link);

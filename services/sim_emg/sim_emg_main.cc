@@ -172,7 +172,7 @@ struct Options {
   std::string start_at_ns;  // CLOCK_REALTIME of sample 0, shared with the other simulators
   double duration_s = 0.0;
   int seed = 0;  // 0: the scenario's
-  int rt_priority = 0;
+  int rt_priority = 80;  // a hardware stand-in: above every service (docs/realtime.md)
   std::string log_level = "info";
   bool help = false;
 };

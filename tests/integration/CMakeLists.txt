@@ -1,4 +1,5 @@
 # Every executable of the rig (simulators, services, monitor, session, launcher).
+# Whole-rig tests take RESOURCE_LOCK rig: never two at a time, whatever else runs beside them.
 set(TENTACLE_RIG_EXECUTABLES tentacle-launch tentacle-sim-emg tentacle-sim-dynamixel
   tentacle-sim-band tentacle-sensing tentacle-control tentacle-actuation tentacle-detection
   tentacle-haptics tentacle-monitor tentacle-session)
@@ -14,12 +15,12 @@ add_dependencies(geometry_tool_test tentacle-geometry)
 
 tentacle_cc_test(NAME sim_rig_test SRCS sim_rig_test.cc
   DEPS tentacle::test_support nlohmann_json::nlohmann_json LABELS multiprocess TIMEOUT 400
-  RUN_SERIAL)
+  RESOURCE_LOCK rig)
 add_dependencies(sim_rig_test ${TENTACLE_RIG_EXECUTABLES})
 
 tentacle_cc_test(NAME actuation_safety_test SRCS actuation_safety_test.cc
   DEPS tentacle::test_support tentacle::transport nlohmann_json::nlohmann_json
-  LABELS multiprocess TIMEOUT 120)
+  LABELS multiprocess TIMEOUT 120 RESOURCE_LOCK rig)
 add_dependencies(actuation_safety_test tentacle-sim-dynamixel tentacle-actuation
   tentacle-demo-commander tentacle-monitor tentacle-demo-envelope tentacle-control)
 
@@ -33,19 +34,20 @@ add_dependencies(manifests_test tentacle-launch tentacle-session tentacle-sensin
 # Three hosts in three network namespaces (needs root; skipped with the reason otherwise).
 tentacle_cc_test(NAME three_host_netns_test SRCS three_host_netns_test.cc
   DEPS tentacle::test_support nlohmann_json::nlohmann_json LABELS multiprocess TIMEOUT 200
-  RUN_SERIAL)
+  RESOURCE_LOCK rig)
 set_tests_properties(three_host_netns_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 add_dependencies(three_host_netns_test ${TENTACLE_RIG_EXECUTABLES})
 
 # The contact-detection experiment: 20 seeded runs of the whole rig.
 tentacle_cc_test(NAME detection_trials_test SRCS detection_trials_test.cc
   DEPS tentacle::test_support nlohmann_json::nlohmann_json LABELS multiprocess TIMEOUT 600
-  RUN_SERIAL)
+  RESOURCE_LOCK rig)
 add_dependencies(detection_trials_test ${TENTACLE_RIG_EXECUTABLES})
 
 # The operator's calibration flow: tentaclectl against the real sensing and control.
 tentacle_cc_test(NAME tentaclectl_test SRCS tentaclectl_test.cc
-  DEPS tentacle::test_support tentacle::transport LABELS multiprocess TIMEOUT 120)
+  DEPS tentacle::test_support tentacle::transport LABELS multiprocess TIMEOUT 120
+  RESOURCE_LOCK rig)
 add_dependencies(tentaclectl_test tentaclectl tentacle-sim-emg tentacle-sensing tentacle-control)
 
 tentacle_cc_test(NAME service_cli_test SRCS service_cli_test.cc DEPS tentacle::test_support

@@ -4,6 +4,7 @@
 #include <pthread.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cmath>
@@ -16,6 +17,8 @@
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+
+#include "tentacle/app/realtime.h"
 
 namespace tentacle::app {
 
@@ -206,8 +209,30 @@ std::optional<int> App::Parse(int argc, const char* const* argv) {
     return 2;
   }
   InitLogging(name_, log_level_);
+  if (realtime_) {
+    if (const std::string problem = CheckRealtimePriority(rt_priority_); !problem.empty()) {
+      spdlog::error("{}", problem);
+      return 2;
+    }
+    // Before the signal thread and the node: every thread started from here on inherits it.
+    EnterProcessRealtime(realtime_loop_ && rt_priority_ > 0
+                             ? std::max(1, rt_priority_ - kTransportBelowLoop)
+                             : rt_priority_,
+                         program_);
+  }
   StartSignalThread();
   return std::nullopt;
+}
+
+void App::UseRealtime(int default_priority, bool has_loop) {
+  realtime_ = true;
+  realtime_loop_ = has_loop;
+  rt_priority_ = default_priority;
+  AddRealtimeFlag(flags_, &rt_priority_);
+}
+
+void App::EnterLoopRealtime(const std::string& loop) const {
+  if (realtime_) EnterRealtime(rt_priority_, loop);
 }
 
 transport::NodeOptions App::NodeOptions() const {

@@ -3,6 +3,7 @@
 #include <pthread.h>
 #include <sched.h>
 
+#include <cstdlib>
 #include <thread>
 
 #include "tentacle/app/app.h"
@@ -103,6 +104,53 @@ TEST(Realtime, FlagIsCheckedAndTheThreadGetsWhatWasReported) {
   sched_param here{};
   pthread_getschedparam(pthread_self(), &policy_here, &here);
   EXPECT_EQ(policy_here, SCHED_OTHER);
+}
+
+int PolicyOfThisThread(int* priority = nullptr) {
+  int policy = -1;
+  sched_param param{};
+  pthread_getschedparam(pthread_self(), &policy, &param);
+  if (priority != nullptr) *priority = param.sched_priority;
+  return policy;
+}
+
+// The process set-up reaches the threads started after it (Fast DDS's, in a service): a thread
+// created by the real-time thread runs at its priority.
+TEST(Realtime, ProcessSetupIsInheritedByLaterThreads) {
+  RealtimeResult result;
+  int inherited_policy = -1, inherited_priority = -1;
+  std::thread main_like([&] {
+    result = EnterProcessRealtime(12, "test");
+    std::thread later([&] { inherited_policy = PolicyOfThisThread(&inherited_priority); });
+    later.join();
+  });
+  main_like.join();
+  if (result.scheduled) {
+    EXPECT_EQ(inherited_policy, SCHED_FIFO);
+    EXPECT_EQ(inherited_priority, 12);
+  } else {
+    EXPECT_EQ(inherited_policy, SCHED_OTHER);
+    EXPECT_FALSE(result.reason.empty());  // the warning says why
+  }
+  EXPECT_EQ(PolicyOfThisThread(), SCHED_OTHER);
+}
+
+TEST(Realtime, EnvironmentSwitchTurnsItOff) {
+  ASSERT_EQ(setenv("TENTACLE_REALTIME", "off", 1), 0);
+  EXPECT_TRUE(RealtimeDisabledByEnvironment());
+  int policy = -1;
+  RealtimeResult result;
+  std::thread t([&] {
+    result = EnterProcessRealtime(12, "test");
+    EXPECT_TRUE(EnterRealtime(20, "test loop"));  // nothing to refuse: it was not asked
+    policy = PolicyOfThisThread();
+  });
+  t.join();
+  EXPECT_FALSE(result.scheduled);
+  EXPECT_EQ(policy, SCHED_OTHER);
+  ASSERT_EQ(setenv("TENTACLE_REALTIME", "on", 1), 0);
+  EXPECT_FALSE(RealtimeDisabledByEnvironment());
+  unsetenv("TENTACLE_REALTIME");
 }
 
 }  // namespace

@@ -146,6 +146,9 @@ std::vector<ServiceSpec> ResolveServices(const config::LaunchManifest& manifest,
       }
       spec.env.push_back(Expand(env, variables));
     }
+    if (!(entry.has_realtime() ? entry.realtime() : manifest.realtime())) {
+      spec.env.push_back("TENTACLE_REALTIME=off");
+    }
     spec.restart = RestartOf(entry.restart());
     spec.max_restarts = static_cast<int>(entry.max_restarts());
     spec.restart_delay_s = entry.restart_delay_s();

@@ -2,6 +2,7 @@
 // policy, the session ending the run, an essential service dying, and stop on request.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <mutex>
 #include <thread>
@@ -151,6 +152,31 @@ TEST(Manifest, ResolvesAndValidates) {
   config::ParseText(R"(services { name: "x" command: "sh" } services { name: "x" command: "sh" })",
                     "b", bad);
   EXPECT_THROW(ResolveServices(bad, "", "", vars), std::invalid_argument);
+}
+
+// Real time is on unless the manifest or the service turns it off; off reaches the service as
+// TENTACLE_REALTIME=off, which libs/app honours.
+TEST(Manifest, RealtimeOffReachesTheServiceEnvironment) {
+  auto has_off = [](const ServiceSpec& spec) {
+    return std::find(spec.env.begin(), spec.env.end(), "TENTACLE_REALTIME=off") != spec.env.end();
+  };
+  config::LaunchManifest on;
+  config::ParseText(R"(
+    services { name: "a" command: "sh" }
+    services { name: "b" command: "sh" realtime: false }
+  )", "on", on);
+  auto services = ResolveServices(on, "", "/nonexistent", {});
+  EXPECT_FALSE(has_off(services[0]));
+  EXPECT_TRUE(has_off(services[1]));
+  config::LaunchManifest off;
+  config::ParseText(R"(
+    realtime: false
+    services { name: "a" command: "sh" }
+    services { name: "b" command: "sh" realtime: true }
+  )", "off", off);
+  services = ResolveServices(off, "", "/nonexistent", {});
+  EXPECT_TRUE(has_off(services[0]));
+  EXPECT_FALSE(has_off(services[1]));
 }
 
 }  // namespace

@@ -4,9 +4,12 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <vector>
 
+#include "tentacle/serial/latency_timer.h"
 #include "tentacle/serial/pty.h"
 #include "tentacle/serial/serial_port.h"
 
@@ -79,6 +82,64 @@ TEST(SerialPort, MissingDeviceNamesThePath) {
   } catch (const SerialError& error) {
     EXPECT_NE(std::string(error.what()).find("/dev/tentacle-no-such-port"), std::string::npos);
   }
+}
+
+// A fake sysfs: /dev/serial/by-id-style link -> ttyUSB7, whose latency_timer reads 16.
+struct FakeAdapter {
+  std::filesystem::path root = std::filesystem::temp_directory_path() /
+                               ("tentacle-sysfs-" + std::to_string(::getpid()));
+  std::filesystem::path attribute = root / "bus/usb-serial/devices/ttyUSB7/latency_timer";
+  std::filesystem::path device = root / "dev/ttyUSB7";
+  std::filesystem::path link = root / "dev/usb-FTDI_FT232R-if00-port0";
+  FakeAdapter() {
+    std::filesystem::create_directories(attribute.parent_path());
+    std::filesystem::create_directories(device.parent_path());
+    std::ofstream(device).put('\0');
+    std::filesystem::create_symlink(device, link);
+  }
+  ~FakeAdapter() { std::filesystem::remove_all(root); }
+  int Value() const {
+    int value = -1;
+    std::ifstream(attribute) >> value;
+    return value;
+  }
+};
+
+TEST(LatencyTimer, LowersAnFtdiTimerThroughTheDeviceLink) {
+  FakeAdapter adapter;
+  std::ofstream(adapter.attribute) << "16\n";
+  const LatencyTimer timer = LowerLatencyTimer(adapter.link.string(), 1, adapter.root.string());
+  EXPECT_TRUE(timer.present);
+  EXPECT_EQ(timer.attribute, adapter.attribute.string());
+  EXPECT_EQ(timer.before_ms, 16);
+  EXPECT_EQ(timer.after_ms, 1);
+  EXPECT_EQ(timer.problem, "");
+  EXPECT_EQ(adapter.Value(), 1);
+  // Already low: left alone.
+  const LatencyTimer again = LowerLatencyTimer(adapter.device.string(), 1, adapter.root.string());
+  EXPECT_EQ(again.before_ms, 1);
+  EXPECT_EQ(again.after_ms, 1);
+}
+
+TEST(LatencyTimer, AnUnwritableTimerSaysHowToLowerIt) {
+  FakeAdapter adapter;
+  // /proc/self/stat starts with a number above 1 and refuses writes even from root.
+  std::filesystem::create_symlink("/proc/self/stat", adapter.attribute);
+  const LatencyTimer timer = LowerLatencyTimer(adapter.link.string(), 1, adapter.root.string());
+  ASSERT_TRUE(timer.present);
+  EXPECT_GT(timer.before_ms, 1);
+  EXPECT_EQ(timer.after_ms, timer.before_ms);
+  EXPECT_NE(timer.problem.find("cannot be written"), std::string::npos) << timer.problem;
+  EXPECT_NE(timer.problem.find("sudo tee " + adapter.attribute.string()), std::string::npos);
+  EXPECT_NE(timer.problem.find("deploy/udev/"), std::string::npos);
+}
+
+TEST(LatencyTimer, APseudoTerminalHasNone) {
+  Pty pty;
+  const LatencyTimer timer = LowerLatencyTimer(pty.slave_path());
+  EXPECT_FALSE(timer.present);
+  EXPECT_EQ(timer.problem, "");
+  EXPECT_FALSE(LowerLatencyTimer("/nonexistent/ttyUSB0").present);
 }
 
 }  // namespace

@@ -53,6 +53,15 @@ class App {
 
   Flags& flags() { return flags_; }
 
+  /// Declares that the program runs in real time (docs/realtime.md): adds --rt-priority with
+  /// `default_priority` for its hot loop; Parse() then puts the process under SCHED_FIFO before
+  /// any DDS thread exists, at that priority when the program has no loop of its own (its hot
+  /// path runs in Fast DDS's listeners) or kTransportBelowLoop below it when it has one
+  /// (`has_loop`, entered with EnterLoopRealtime()). Call before Parse().
+  void UseRealtime(int default_priority, bool has_loop);
+  /// Puts the calling thread, the program's hot loop, at its --rt-priority (see UseRealtime).
+  void EnterLoopRealtime(const std::string& loop) const;
+
   /// Parses the command line, sets up logging and the signal handling. Returns an exit code when
   /// the program should end now (--help, --version: 0; a bad flag: 2), std::nullopt otherwise.
   std::optional<int> Parse(int argc, const char* const* argv);
@@ -79,6 +88,9 @@ class App {
   std::string config_;
   bool help_ = false;
   bool version_ = false;
+  bool realtime_ = false;
+  bool realtime_loop_ = false;
+  int rt_priority_ = 0;
 };
 
 /// Sets the one log format of every Tentacle process on the default spdlog logger.

@@ -1,0 +1,69 @@
+#include "tentacle/launch/kernel_workers.h"
+
+#include <sched.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+namespace tentacle::launch {
+
+KernelWorkerBoost::KernelWorkerBoost(int priority, std::string proc_root, int rescan_ms)
+    : priority_(priority), proc_root_(std::move(proc_root)), rescan_ms_(rescan_ms) {
+  Scan();
+  thread_ = std::thread([this] {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!stop_cv_.wait_for(lock, std::chrono::milliseconds(rescan_ms_), [this] { return stop_; })) {
+      lock.unlock();
+      Scan();
+      lock.lock();
+    }
+  });
+}
+
+KernelWorkerBoost::~KernelWorkerBoost() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  stop_cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
+  sched_param normal{};
+  for (const auto& [tid, name] : changed_) {
+    // Only if it is still the thread we raised: a tid may have been reused since.
+    std::ifstream comm(proc_root_ + "/" + std::to_string(tid) + "/comm");
+    std::string now;
+    if (std::getline(comm, now) && now == name) sched_setscheduler(tid, SCHED_OTHER, &normal);
+  }
+}
+
+std::string KernelWorkerBoost::problem() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return problem_;
+}
+
+void KernelWorkerBoost::Scan() {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(proc_root_, error)) {
+    const std::string pid = entry.path().filename().string();
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream comm(entry.path() / "comm");
+    std::string name;
+    if (!std::getline(comm, name) || name.rfind("kworker/u", 0) != 0) continue;
+    const int tid = std::stoi(pid);
+    if (sched_getscheduler(tid) != SCHED_OTHER) continue;  // raised already, or by someone else
+    sched_param param{};
+    param.sched_priority = priority_;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (sched_setscheduler(tid, SCHED_FIFO, &param) == 0) {
+      changed_[tid] = name;
+      ++raised_;
+    } else if (problem_.empty()) {
+      problem_ = "cannot raise " + name + " (" + std::strerror(errno) + ")";
+    }
+  }
+}
+
+}  // namespace tentacle::launch
