@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -89,18 +90,25 @@ class ActuationService {
     command_reader_ = node_.CreateReader<msg::VelocityCommand>(
         transport::topic::kVelocityCommand,
         [this](const msg::VelocityCommand& command, const transport::ReceiveInfo&) {
-          std::lock_guard<std::mutex> lock(command_mutex_);
-          command_.velocity_rad_s = command.velocity_rad_s();
-          command_.enable = command.enable();
-          command_.received_s = MonoS();
-          command_.origin_time_ns = command.header().origin_time_ns();
-          ++command_count_;
+          {
+            std::lock_guard<std::mutex> lock(command_mutex_);
+            command_.velocity_rad_s = command.velocity_rad_s();
+            command_.enable = command.enable();
+            command_.received_s = MonoS();
+            command_.origin_time_ns = command.header().origin_time_ns();
+            ++command_count_;
+          }
+          command_arrived_.notify_one();
         });
   }
 
-  void Run(int rt_priority) {
-    // The bus cycle only: Fast DDS's threads, started with the node, keep the default scheduler.
-    tentacle::app::EnterRealtime(rt_priority, "bus cycle");
+  // Two kinds of bus traffic: a fresh command goes out at once as a goal-only Sync Write (no
+  // reply to wait for), so it reaches the servos without waiting up to a period for the next
+  // slot, the largest part of the EMG-to-bus latency (docs/benchmarks.md); and every period a
+  // full cycle writes the gate's goal, reads both servos' state and publishes it, which also
+  // stops the motors within a period of the command's timeout when no command comes.
+  void Run() {
+    app_.EnterLoopRealtime("bus cycle");
     const auto period = std::chrono::nanoseconds(
         static_cast<std::int64_t>(1e9 / config_.bus_rate_hz()));
     auto next = std::chrono::steady_clock::now();
@@ -124,39 +132,46 @@ class ActuationService {
         if (state_ == msg::ACTUATOR_FAULT) continue;  // the bus is closed: reconfigure first
       }
       const auto cycle_start = std::chrono::steady_clock::now();
-      Cycle();
-      cycle_metric_.Record(
-          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - cycle_start)
-              .count());
-      next += period;
-      const auto now = std::chrono::steady_clock::now();
-      ++window_cycles;
-      if (now - window_start >= std::chrono::seconds(10)) {
-        if (window_overruns > 0) {
-          const double share = static_cast<double>(window_overruns) /
-                               static_cast<double>(window_cycles);
-          spdlog::log(share > 0.1 ? spdlog::level::warn : spdlog::level::info,
-                      "{} of {} bus cycles in the last 10 s ran past their {} us period ({} "
-                      "since start)",
-                      window_overruns, window_cycles, period.count() / 1000, overruns);
-        }
-        window_overruns = 0;
-        window_cycles = 0;
-        window_start = now;
-      }
-      if (now > next) {
-        ++overruns;
-        ++window_overruns;
-        next = now;
+      if (cycle_start < next) {
+        WriteFreshGoal();  // woken by a command before the slot
       } else {
-        std::this_thread::sleep_until(next);
+        // Late: the slot came more than half a period ago (the machine held this thread).
+        if (cycle_start > next + period / 2) {
+          ++overruns;
+          ++window_overruns;
+        }
+        next = cycle_start > next + period ? cycle_start + period : next + period;
+        Cycle();
+        const auto now = std::chrono::steady_clock::now();
+        cycle_metric_.Record(std::chrono::duration<double, std::micro>(now - cycle_start).count());
+        ++window_cycles;
+        if (now - window_start >= std::chrono::seconds(10)) {
+          if (window_overruns > 0) {
+            const double share = static_cast<double>(window_overruns) /
+                                 static_cast<double>(window_cycles);
+            spdlog::log(share > 0.1 ? spdlog::level::warn : spdlog::level::info,
+                        "{} of {} bus cycles in the last 10 s started over half their {} us "
+                        "period late ({} since start)",
+                        window_overruns, window_cycles, period.count() / 1000, overruns);
+          }
+          window_overruns = 0;
+          window_cycles = 0;
+          window_start = now;
+        }
       }
+      WaitForCommandOrSlot(next);
     }
     Shutdown();
     ReportLifecycle();
   }
 
  private:
+  // Until `slot` or a command newer than the last one cycled, whichever comes first.
+  void WaitForCommandOrSlot(std::chrono::steady_clock::time_point slot) {
+    std::unique_lock<std::mutex> lock(command_mutex_);
+    command_arrived_.wait_until(lock, slot, [&] { return command_count_ != cycled_command_; });
+  }
+
   // The lifecycle in the health samples (the monitor shows it), on every change.
   void ReportLifecycle() {
     if (reported_state_ == state_) return;
@@ -198,6 +213,7 @@ class ActuationService {
           std::lround(config_.profile_acceleration_rad_s2() / (214.577 * 2 * 3.14159265358979 / 3600)));
       pair_.reset();
       bus_.reset();
+      tentacle::app::LowerSerialLatency(config_.device());
       bus_.emplace(tentacle::serial::SerialPort(config_.device(), static_cast<int>(config_.baud())),
                    std::chrono::microseconds(static_cast<int>(config_.reply_timeout_ms() * 1000)));
       pair_.emplace(*bus_, options);
@@ -275,21 +291,85 @@ class ActuationService {
     PublishIdle();
   }
 
-  void Cycle() {
+  // The newest command through the gate (stale, lost control, travel stops).
+  struct Gated {
+    tentacle::actuation::GateOutput out;
     tentacle::actuation::Command command;
     std::uint64_t command_count = 0;
+    double now_s = 0.0;
+  };
+  Gated Gate() {
+    Gated g;
     {
       std::lock_guard<std::mutex> lock(command_mutex_);
-      command = command_;
-      command_count = command_count_;
+      g.command = command_;
+      g.command_count = command_count_;
+      cycled_command_ = command_count_;
     }
     tentacle::actuation::GateInput in;
-    in.now_s = MonoS();
-    in.command = command;
+    in.now_s = g.now_s = MonoS();
+    in.command = g.command;
     in.control_alive = command_reader_->alive_writers() > 0;
     in.active = state_ == msg::ACTUATOR_ACTIVE;
     in.rotation_deg = rest_known_ ? rotation_deg_ : 0.0;
-    const auto out = gate_.Update(in);
+    g.out = gate_.Update(in);
+    return g;
+  }
+
+  // The first bus write carrying a command: EMG sample (its frame read by sensing) -> goal on
+  // the bus.
+  // Returns when the goal of `g`'s command first reached the bus (the motor state reports that
+  // time, so the session measures the same interval as the metric).
+  std::int64_t RecordLatency(const Gated& g, std::int64_t write_time) {
+    if (g.command_count != last_written_command_) {
+      last_written_command_ = g.command_count;
+      first_write_time_ns_ = write_time;
+      if (g.out.reason == StopReason::kNone) {
+        bus_metric_.Record(static_cast<double>(write_time - g.command.origin_time_ns) / 1e3);
+      }
+    }
+    return first_write_time_ns_;
+  }
+
+  void WriteFreshGoal() {
+    if (state_ != msg::ACTUATOR_ACTIVE) return;
+    {
+      std::lock_guard<std::mutex> lock(command_mutex_);
+      if (command_count_ == cycled_command_) return;  // a wake-up without a new command
+    }
+    const Gated g = Gate();
+    const std::int64_t write_time = transport::RealtimeNs();
+    try {
+      pair_->WriteGoals(g.out.servo_goal_rad_s);
+    } catch (const dxl::BusError& error) {
+      OnBusError(error, g.now_s);
+      return;
+    }
+    RecordLatency(g, write_time);
+  }
+
+  // A failed bus exchange: a lost device is a FAULT at once; timeouts only when they go on for
+  // max_consecutive_bus_errors cycles and bus_fault_after_ms.
+  void OnBusError(const dxl::BusError& error, double now_s) {
+    if (consecutive_errors_++ == 0) first_error_s_ = now_s;
+    const double failing_ms = (MonoS() - first_error_s_) * 1000.0;
+    if (error.kind() == dxl::BusError::Kind::kSerial ||
+        (consecutive_errors_ >= config_.max_consecutive_bus_errors() &&
+         failing_ms >= config_.bus_fault_after_ms())) {
+      Fault(error.what() + (consecutive_errors_ > 1
+                                ? fmt::format(" ({} failed cycles in {:.0f} ms)",
+                                              consecutive_errors_, failing_ms)
+                                : std::string()));
+    } else if (consecutive_errors_ <= config_.max_consecutive_bus_errors()) {
+      spdlog::warn("bus error {} ({} allowed, and {} ms): {}", consecutive_errors_,
+                   config_.max_consecutive_bus_errors(), config_.bus_fault_after_ms(),
+                   error.what());
+    }
+  }
+
+  void Cycle() {
+    const Gated g = Gate();
+    const auto& out = g.out;
     const std::int64_t write_time = transport::RealtimeNs();
     std::array<dxl::ServoState, 2> states{};
     bool healthy = true;
@@ -297,20 +377,7 @@ class ActuationService {
       healthy = pair_->Cycle(out.servo_goal_rad_s, states);
       consecutive_errors_ = 0;
     } catch (const dxl::BusError& error) {
-      if (consecutive_errors_++ == 0) first_error_s_ = in.now_s;
-      const double failing_ms = (MonoS() - first_error_s_) * 1000.0;
-      if (error.kind() == dxl::BusError::Kind::kSerial ||
-          (consecutive_errors_ >= config_.max_consecutive_bus_errors() &&
-           failing_ms >= config_.bus_fault_after_ms())) {
-        Fault(error.what() + (consecutive_errors_ > 1
-                                  ? fmt::format(" ({} failed cycles in {:.0f} ms)",
-                                                consecutive_errors_, failing_ms)
-                                  : std::string()));
-      } else if (consecutive_errors_ <= config_.max_consecutive_bus_errors()) {
-        spdlog::warn("bus error {} ({} allowed, and {} ms): {}", consecutive_errors_,
-                     config_.max_consecutive_bus_errors(), config_.bus_fault_after_ms(),
-                     error.what());
-      }
+      OnBusError(error, g.now_s);
       return;
     }
     const std::int64_t bus_time = transport::RealtimeNs();
@@ -321,11 +388,7 @@ class ActuationService {
       rest_known_ = true;
     }
     rotation_deg_ = (states[0].position_rad - rest_rad_[0]) * config_.coil_servo_sign() * kRadToDeg;
-    if (out.reason == StopReason::kNone && command_count != last_recorded_command_) {
-      // The first bus write carrying this command: EMG sample acquired -> goal on the bus.
-      bus_metric_.Record(static_cast<double>(write_time - command.origin_time_ns) / 1e3);
-      last_recorded_command_ = command_count;
-    }
+    const std::int64_t first_write_time = RecordLatency(g, write_time);
     if (!healthy) {
       std::string detail;
       for (const auto& s : states) {
@@ -337,7 +400,7 @@ class ActuationService {
       return;
     }
     SlowRead(states);
-    const std::int64_t origin = out.reason == StopReason::kNone ? command.origin_time_ns : 0;
+    const std::int64_t origin = out.reason == StopReason::kNone ? g.command.origin_time_ns : 0;
     for (std::size_t i = 0; i < 2; ++i) {
       msg::MotorState& m = samples_[i];
       m.motor_id(states[i].id);
@@ -348,7 +411,7 @@ class ActuationService {
       m.goal_velocity_rad_s(static_cast<float>(out.servo_goal_rad_s[i]));
       m.current_ma(static_cast<float>(states[i].current_ma));
       m.bus_time_ns(bus_time);
-      m.goal_write_time_ns(write_time);
+      m.goal_write_time_ns(first_write_time);
       // Each servo turns by its sign times the coiling: both report the same rotation.
       const int sign = i == 0 ? config_.coil_servo_sign() : config_.release_servo_sign();
       m.rotation_deg(static_cast<float>((states[i].position_rad - rest_rad_[i]) * sign * kRadToDeg));
@@ -436,9 +499,12 @@ class ActuationService {
   std::unique_ptr<transport::Writer<msg::MotorState>> state_writer_;
   std::unique_ptr<transport::Reader<msg::VelocityCommand>> command_reader_;
   std::mutex command_mutex_;
+  std::condition_variable command_arrived_;
   tentacle::actuation::Command command_;
   std::uint64_t command_count_ = 0;
-  std::uint64_t last_recorded_command_ = 0;
+  std::uint64_t cycled_command_ = 0;  // command_count_ as the last cycle took it
+  std::uint64_t last_written_command_ = 0;
+  std::int64_t first_write_time_ns_ = 0;  // of last_written_command_
   std::optional<dxl::Bus> bus_;
   std::optional<dxl::Xm430Pair> pair_;
   msg::ActuatorLifecycle state_ = msg::ACTUATOR_UNCONFIGURED;
@@ -465,14 +531,8 @@ int main(int argc, char** argv) {
   std::string device;
   app.flags().AddString("device", "serial port of the device (overrides the config's device)",
                         &device);
-  int rt_priority = 0;
-  tentacle::app::AddRealtimeFlag(app.flags(), &rt_priority);
+  app.UseRealtime(70, /*has_loop=*/true);  // docs/realtime.md
   if (auto code = app.Parse(argc, argv)) return *code;
-  if (const std::string problem = tentacle::app::CheckRealtimePriority(rt_priority);
-      !problem.empty()) {
-    spdlog::error("{}", problem);
-    return 2;
-  }
   tentacle::config::ActuationServiceConfig config;
   try {
     if (!app.config_path().empty()) tentacle::config::LoadTextFile(app.config_path(), config);
@@ -490,7 +550,7 @@ int main(int argc, char** argv) {
   try {
     transport::Node node(app.NodeOptions());
     ActuationService service(app, config, node);
-    service.Run(rt_priority);
+    service.Run();
   } catch (const std::exception& error) {
     spdlog::error("{}", error.what());
     return 1;

@@ -42,7 +42,7 @@ double Xm430Pair::velocity_limit_rad_s() const {
   return xm430::VelocityRadS(options_.velocity_limit_raw);
 }
 
-bool Xm430Pair::Cycle(const std::array<double, 2>& goal_rad_s, std::array<ServoState, 2>& states) {
+void Xm430Pair::WriteGoals(const std::array<double, 2>& goal_rad_s) {
   std::uint8_t data[8];
   for (std::size_t i = 0; i < 2; ++i) {
     const std::int32_t raw = std::clamp(xm430::VelocityRaw(goal_rad_s[i]),
@@ -50,6 +50,10 @@ bool Xm430Pair::Cycle(const std::array<double, 2>& goal_rad_s, std::array<ServoS
     PutU32(data + 4 * i, static_cast<std::uint32_t>(raw));
   }
   bus_.SyncWrite(xm430::kGoalVelocity.address, 4, options_.ids.data(), data, 2);
+}
+
+bool Xm430Pair::Cycle(const std::array<double, 2>& goal_rad_s, std::array<ServoState, 2>& states) {
+  WriteGoals(goal_rad_s);
   std::uint8_t block[2 * xm430::kStateBlockSize];
   std::uint8_t errors[2];
   if (options_.fast_sync_read) {
