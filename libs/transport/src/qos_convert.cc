@@ -22,7 +22,12 @@ double ToMs(const Duration_t& duration) {
 
 template <class Qos>
 void Fill(Qos& out, const TopicQos& qos) {
-  out.deadline().period = FromMs(qos.deadline_ms);
+  // The table's deadline is enforced by the transport's own gap counter (docs/transport.md,
+  // "Deadline misses are counted from gaps"), not by Fast DDS's deadline timer: 2.9 re-arms
+  // that timer on every sample on both sides, which wakes its event thread twice per sample —
+  // on the reference 2-vCPU VM a third of the rig's context switches (docs/realtime.md). A
+  // topic's XML profile can still set a native deadline.
+  out.deadline().period = eprosima::fastrtps::c_TimeInfinite;
   out.reliability().kind = qos.reliability == Reliability::kReliable
                                ? dds::RELIABLE_RELIABILITY_QOS
                                : dds::BEST_EFFORT_RELIABILITY_QOS;

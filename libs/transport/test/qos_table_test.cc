@@ -91,7 +91,8 @@ TEST(QosConvert, RoundTripsThroughFastDdsQos) {
     TopicQos from_writer = FromWriterQos(entry.topic, writer, entry);
     TopicQos from_reader = FromReaderQos(entry.topic, reader, entry);
     for (const TopicQos& back : {from_writer, from_reader}) {
-      EXPECT_NEAR(back.deadline_ms, entry.deadline_ms, 1e-6) << entry.topic;
+      // No native deadline: the transport counts the table's deadline itself.
+      EXPECT_EQ(back.deadline_ms, 0.0) << entry.topic;
       EXPECT_EQ(back.reliability, entry.reliability) << entry.topic;
       EXPECT_EQ(back.history_depth, entry.history_depth) << entry.topic;
       EXPECT_EQ(back.durability, entry.durability) << entry.topic;
@@ -100,8 +101,9 @@ TEST(QosConvert, RoundTripsThroughFastDdsQos) {
     }
   }
   auto raw = ToWriterQos(QosFor(topic::kEmgRaw));
-  EXPECT_EQ(raw.deadline().period.seconds, 0);
-  EXPECT_EQ(raw.deadline().period.nanosec, 20'000'000u);
+  EXPECT_TRUE(raw.deadline().period == eprosima::fastrtps::c_TimeInfinite);
+  EXPECT_TRUE(ToReaderQos(QosFor(topic::kEmgRaw)).deadline().period ==
+              eprosima::fastrtps::c_TimeInfinite);
   EXPECT_EQ(raw.liveliness().kind, eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS);
 }
 

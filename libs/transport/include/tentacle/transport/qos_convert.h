@@ -10,6 +10,8 @@
 
 namespace tentacle::transport {
 
+/// Fast DDS QoS of a table entry. The deadline is left infinite: the transport counts deadline
+/// misses itself from the samples' gaps (qos.deadline_ms), without Fast DDS's per-sample timer.
 eprosima::fastdds::dds::DataWriterQos ToWriterQos(const TopicQos& qos);
 eprosima::fastdds::dds::DataReaderQos ToReaderQos(const TopicQos& qos);
 
