@@ -318,11 +318,15 @@ class ActuationService {
 
   // The first bus write carrying a command: EMG sample (its frame read by sensing) -> goal on
   // the bus.
-  // Returns when the goal of `g`'s command first reached the bus (the motor state reports that
-  // time, so the session measures the same interval as the metric).
+  // Returns when this goal (of this command, or this stop) first reached the bus: the motor
+  // state reports that time, so the session measures the same interval as the metric, and a
+  // stop is timed from the write that first carried the zero.
   std::int64_t RecordLatency(const Gated& g, std::int64_t write_time) {
-    if (g.command_count != last_written_command_) {
+    if (g.command_count != last_written_command_ ||
+        g.out.servo_goal_rad_s != last_written_goal_ || g.out.reason != last_written_reason_) {
       last_written_command_ = g.command_count;
+      last_written_goal_ = g.out.servo_goal_rad_s;
+      last_written_reason_ = g.out.reason;
       first_write_time_ns_ = write_time;
       if (g.out.reason == StopReason::kNone) {
         bus_metric_.Record(static_cast<double>(write_time - g.command.origin_time_ns) / 1e3);
@@ -504,7 +508,9 @@ class ActuationService {
   std::uint64_t command_count_ = 0;
   std::uint64_t cycled_command_ = 0;  // command_count_ as the last cycle took it
   std::uint64_t last_written_command_ = 0;
-  std::int64_t first_write_time_ns_ = 0;  // of last_written_command_
+  std::array<double, 2> last_written_goal_{0.0, 0.0};
+  StopReason last_written_reason_ = StopReason::kNoCommand;
+  std::int64_t first_write_time_ns_ = 0;  // of that command's goal
   std::optional<dxl::Bus> bus_;
   std::optional<dxl::Xm430Pair> pair_;
   msg::ActuatorLifecycle state_ = msg::ACTUATOR_UNCONFIGURED;

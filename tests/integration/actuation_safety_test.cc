@@ -1,8 +1,9 @@
 // Actuation's safety against a lost controller, with real processes on loopback (domain 66): the
 // simulated servos, tentacle-actuation, a stand-in control (tentacle-demo-commander publishing
 // the velocity command) and the monitor. Killing control (SIGKILL) must stop the motors within
-// one command deadline (20 ms) plus a bus cycle, the monitor must show control gone, and a
-// restarted control must resume the motion.
+// one command deadline (20 ms) plus 10 ms, with a busy process beside them (the safety stop must
+// hold on a loaded lab computer, not only an idle one), the monitor must show control gone, and
+// a restarted control must resume the motion.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -42,6 +43,7 @@ TEST(ActuationSafety, KillingControlStopsTheMotorsAndRestartResumes) {
   std::filesystem::create_directories(dir);
   const std::string link = dir + "/dxl";
   const std::vector<std::string> domain = {"--domain", "66"};
+  const auto hogs = StartBusyProcesses(1, 300);
   // Real-time priority for the servos and the bus cycle, as on a rig (where the system allows
   // it): on a loaded machine the simulated servos must still answer within the reply timeout.
   ChildProcess sim(BinPath("tentacle-sim-dynamixel"),
@@ -135,8 +137,8 @@ TEST(ActuationSafety, KillingControlStopsTheMotorsAndRestartResumes) {
   std::printf("goal zero on the bus %.1f ms after control was killed (reason %u)\n", stop_after_ms,
               reason);
   // The last command left at most 1 ms before the kill; the 20 ms deadline, then the next of
-  // the 2 ms bus cycles, plus scheduling slack on a shared machine.
-  EXPECT_LE(stop_after_ms, 20.0 + 2.0 + 8.0);
+  // the 2 ms bus cycles: within the deadline + 10 ms, busy process or not.
+  EXPECT_LE(stop_after_ms, 20.0 + 10.0);
   EXPECT_TRUE(reason == 2 || reason == 3) << "stop reason " << static_cast<int>(reason);
 
   // The monitor shows control gone.

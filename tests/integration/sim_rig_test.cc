@@ -5,12 +5,16 @@
 //               detected within 100 ms, every zone visited with the tactors cumulative, the
 //               stop at maximum coiling, EMG-to-bus latency p99 in milliseconds.
 //   free coil:  a noisy user coiling to the stop with no object: no contact reported.
-//   both:       no deadline missed and no sample lost in steady state. A thread of the test
-//               times its own 5 ms sleeps meanwhile: when the machine itself stalls for longer
-//               than the 20 ms deadline (a virtual machine whose host deschedules it stops every
-//               process at once), the misses are the machine's, and the run is made again, up
-//               to three times.
+//   loaded:     the grasp again with a busy process beside the rig (a lab computer is never
+//               idle, docs/realtime.md): the same contact, no miss, no loss, EMG-to-bus p99 2 ms.
+//   all:        no deadline missed and no sample lost in steady state. A SCHED_FIFO thread of the
+//               test times its own 5 ms sleeps meanwhile: when the machine itself stalls for
+//               longer than the 20 ms deadline (a virtual machine whose host deschedules it
+//               stops every process at once), the misses are the machine's, and the run is made
+//               again, up to three times.
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
 
 #include <algorithm>
 #include <atomic>
@@ -29,7 +33,7 @@ namespace tentacle::testing {
 namespace {
 
 nlohmann::json RunRig(const std::string& scenario, const std::string& domain,
-                      const std::string& name) {
+                      const std::string& name, int busy_processes) {
   const std::string run_dir = ::testing::TempDir() + "/sim_rig_" + name;
   std::filesystem::remove_all(run_dir);
   const std::string summary = run_dir + "/summary.json";
@@ -39,10 +43,15 @@ nlohmann::json RunRig(const std::string& scenario, const std::string& domain,
                       {"SCENARIO=" + std::string(TENTACLE_SOURCE_DIR) + "/deploy/scenarios/" +
                        scenario},
                       run_dir + ".stderr");
-  // The stall witness: how late its 5 ms sleeps wake up, at worst, while the rig runs.
+  const auto hogs = StartBusyProcesses(busy_processes, 200);
+  // The stall witness: how late its 5 ms sleeps wake up, at worst, while the rig runs. Above
+  // every thread of the rig, so it sees the machine stall, not the busy processes.
   std::atomic<bool> done{false};
   std::atomic<std::int64_t> worst_ns{0};
   std::thread witness([&] {
+    sched_param param{};
+    param.sched_priority = 90;
+    pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
     auto next = std::chrono::steady_clock::now();
     while (!done) {
       next += std::chrono::milliseconds(5);
@@ -72,11 +81,11 @@ nlohmann::json RunRig(const std::string& scenario, const std::string& domain,
 // RunRig until a run has no steady-state deadline miss or the machine kept time through it (its
 // stalls stayed under the 20 ms deadline), at most three runs; the last one is returned.
 nlohmann::json RunSteadyRig(const std::string& scenario, const std::string& domain,
-                            const std::string& name) {
+                            const std::string& name, int busy_processes = 0) {
   constexpr double kDeadlineMs = 20.0;
   nlohmann::json s;
   for (int run = 1; run <= 3; ++run) {
-    s = RunRig(scenario, domain, name);
+    s = RunRig(scenario, domain, name, busy_processes);
     if (s.empty() || s["deadline_misses_steady_state"] == 0) return s;
     const double stall_ms = s["machine_stall_max_ms"].get<double>();
     if (stall_ms < kDeadlineMs) return s;  // the misses are the rig's own
@@ -106,6 +115,24 @@ TEST(SimRig, GraspOfThePapersCylinder) {
   EXPECT_LT(s["response_latency_ms"]["max"].get<double>(), 20.0);
   EXPECT_LT(s["emg_to_bus_latency_ms"]["p99"].get<double>(), 10.0);
   // Steady state (after calibration): every stream met its deadline, nothing was lost.
+  EXPECT_EQ(s["deadline_misses_steady_state"], 0)
+      << s["misses_by_endpoint"].dump() << "; the machine stalled up to "
+      << s["machine_stall_max_ms"] << " ms";
+  EXPECT_EQ(s["samples_lost"], 0) << s["misses_by_endpoint"].dump();
+}
+
+TEST(SimRig, GraspHoldsWithABusyProcessBeside) {
+  nlohmann::json s = RunSteadyRig("sim_rig_grasp.txtpb", "74", "grasp_loaded", 1);
+  ASSERT_FALSE(s.empty());
+  EXPECT_EQ(s["calibration"], "accepted");
+  EXPECT_EQ(s["contact_detected"], true);
+  ASSERT_TRUE(s["contact_detection_delay_ms"].is_number());
+  EXPECT_GE(s["contact_detection_delay_ms"].get<double>(), 0.0);
+  EXPECT_LE(s["contact_detection_delay_ms"].get<double>(), 100.0);
+  EXPECT_EQ(s["false_contacts"], 0);
+  EXPECT_EQ(s["zones_visited"], nlohmann::json({0, 1, 2, 3}));
+  EXPECT_LE(s["max_rotation_deg"].get<double>(), 612.0);
+  EXPECT_LE(s["emg_to_bus_latency_ms"]["p99"].get<double>(), 2.0);
   EXPECT_EQ(s["deadline_misses_steady_state"], 0)
       << s["misses_by_endpoint"].dump() << "; the machine stalled up to "
       << s["machine_stall_max_ms"] << " ms";

@@ -191,6 +191,8 @@ TEST(ThreeHosts, GraspAcrossNamespacesThenTheBoardLinkIsCut) {
     FAIL() << "setting up the namespaces failed: " << why;
   }
 
+  // A busy process beside the three hosts: the stop must hold on a loaded machine too.
+  const auto hogs = StartBusyProcesses(1, 300);
   const std::string source = TENTACLE_SOURCE_DIR;
   const std::string manifest = source + "/deploy/three-host/sim-manifest.txtpb";
   const std::string scenario = source + "/deploy/scenarios/three_host_grasp_and_coil.txtpb";
@@ -288,8 +290,8 @@ TEST(ThreeHosts, GraspAcrossNamespacesThenTheBoardLinkIsCut) {
   EXPECT_EQ(summary["zones_visited"], json({0, 1, 2, 3}));
   EXPECT_EQ(summary["max_active_tactors"], 3);  // the band's tactors, driven across the link
 
-  // The motors: moving when the link went, stopped within one command deadline (20 ms) plus a
-  // bus cycle and scheduling slack, for lack of a fresh command, and still stopped at the end.
+  // The motors: moving when the link went, stopped within one command deadline (20 ms) plus
+  // 10 ms, for lack of a fresh command, and still stopped at the end.
   const auto rows = ReadMotorCsv(dir + "/desktop/motor.csv");
   ASSERT_FALSE(rows.empty()) << "no motor log";
   const double cut_s = static_cast<double>(cut_ns - t0_ns) / 1e9;
@@ -311,7 +313,7 @@ TEST(ThreeHosts, GraspAcrossNamespacesThenTheBoardLinkIsCut) {
   const double stop_after_ms = (first_stop->t_s - cut_s) * 1000.0;
   std::printf("motors: %.3f rad/s at the cut, goal zero %.1f ms after it (stop reason %d)\n",
               last_before->velocity, stop_after_ms, first_stop->stop_reason);
-  EXPECT_LE(stop_after_ms, 20.0 + 1.0 + 10.0);
+  EXPECT_LE(stop_after_ms, 20.0 + 10.0);
   EXPECT_EQ(first_stop->stop_reason, 2) << "expected STOP_COMMAND_STALE";
   EXPECT_FALSE(moved_after_stop) << "the motors moved again with the board cut off";
 

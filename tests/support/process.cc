@@ -153,4 +153,14 @@ std::vector<std::string> ChildProcess::AllLines() {
 
 std::string BinPath(const std::string& name) { return std::string(TENTACLE_BIN_DIR) + "/" + name; }
 
+std::vector<std::unique_ptr<ChildProcess>> StartBusyProcesses(int count, int max_s) {
+  std::vector<std::unique_ptr<ChildProcess>> hogs;
+  for (int i = 0; i < count; ++i) {
+    hogs.push_back(std::make_unique<ChildProcess>(
+        "/usr/bin/timeout",
+        std::vector<std::string>{std::to_string(max_s), "sh", "-c", "while :; do :; done"}));
+  }
+  return hogs;
+}
+
 }  // namespace tentacle::testing

@@ -9,6 +9,7 @@
 #include <condition_variable>
 #include <deque>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -61,5 +62,10 @@ class ChildProcess {
 
 /// Path of a built executable (TENTACLE_BIN_DIR/name).
 std::string BinPath(const std::string& name);
+
+/// `count` busy processes at normal priority beside a test, the lab computer that is never idle
+/// (`sh -c 'while :; do :; done'`); each ends with the returned objects, and after `max_s`
+/// seconds at the latest (coreutils timeout), whatever happens to the test.
+std::vector<std::unique_ptr<ChildProcess>> StartBusyProcesses(int count, int max_s = 600);
 
 }  // namespace tentacle::testing

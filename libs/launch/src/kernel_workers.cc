@@ -6,6 +6,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <set>
 
 namespace tentacle::launch {
 
@@ -45,14 +47,22 @@ std::string KernelWorkerBoost::problem() const {
 
 void KernelWorkerBoost::Scan() {
   namespace fs = std::filesystem;
+  // Only processes not seen before are looked at (a listing of /proc is cheap, reading every
+  // comm is not), so the scan can run often enough to catch a worker the kernel just started.
+  std::lock_guard<std::mutex> scanning(scan_mutex_);
+  std::set<int> present;
   std::error_code error;
   for (const auto& entry : fs::directory_iterator(proc_root_, error)) {
     const std::string pid = entry.path().filename().string();
     if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    const int tid = std::stoi(pid);
+    present.insert(tid);
+    if (seen_.count(tid) != 0) continue;
     std::ifstream comm(entry.path() / "comm");
     std::string name;
-    if (!std::getline(comm, name) || name.rfind("kworker/u", 0) != 0) continue;
-    const int tid = std::stoi(pid);
+    if (!std::getline(comm, name)) continue;
+    seen_.insert(tid);
+    if (name.rfind("kworker/u", 0) != 0) continue;
     if (sched_getscheduler(tid) != SCHED_OTHER) continue;  // raised already, or by someone else
     sched_param param{};
     param.sched_priority = priority_;
@@ -63,6 +73,10 @@ void KernelWorkerBoost::Scan() {
     } else if (problem_.empty()) {
       problem_ = "cannot raise " + name + " (" + std::strerror(errno) + ")";
     }
+  }
+  // Forget what exited, so a reused pid is looked at again.
+  for (auto it = seen_.begin(); it != seen_.end();) {
+    it = present.count(*it) == 0 ? seen_.erase(it) : std::next(it);
   }
 }
 

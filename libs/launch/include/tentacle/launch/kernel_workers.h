@@ -11,6 +11,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <map>
+#include <set>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -21,7 +22,7 @@ class KernelWorkerBoost {
  public:
   /// Starts watching `proc_root` ("/proc" except in tests) for threads whose name starts with
   /// "kworker/u" and raises them to SCHED_FIFO `priority`, rescanning every `rescan_ms`.
-  KernelWorkerBoost(int priority, std::string proc_root = "/proc", int rescan_ms = 500);
+  KernelWorkerBoost(int priority, std::string proc_root = "/proc", int rescan_ms = 20);
   ~KernelWorkerBoost();  ///< restores the default scheduler on every thread it raised
   KernelWorkerBoost(const KernelWorkerBoost&) = delete;
   KernelWorkerBoost& operator=(const KernelWorkerBoost&) = delete;
@@ -42,6 +43,8 @@ class KernelWorkerBoost {
   std::condition_variable stop_cv_;
   bool stop_ = false;
   std::map<int, std::string> changed_;  // tid -> name
+  std::mutex scan_mutex_;               // one Scan at a time
+  std::set<int> seen_;                  // processes already looked at
   std::string problem_;
   std::atomic<int> raised_{0};
   std::thread thread_;
