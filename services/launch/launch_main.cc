@@ -45,7 +45,30 @@ int main(int argc, char** argv) {
                         "${START_NS}, the session's time zero, as CLOCK_REALTIME ns (default: now "
                         "+ the manifest's start_delay_s); give every host of a rig the same one",
                         &start_at_ns);
+  int kernel_workers_only = 0;
+  app.flags().AddInt("kernel-workers-only",
+                     "start no manifest: keep the kernel's unbound workers (the tty receive path) "
+                     "at this SCHED_FIFO priority until stopped, then put them back (the "
+                     "tentacle-kworkers systemd unit; docs/realtime.md)",
+                     &kernel_workers_only);
   if (auto code = app.Parse(argc, argv)) return *code;
+  if (kernel_workers_only != 0) {
+    if (kernel_workers_only < 1 || kernel_workers_only > 99 || !positional.empty()) {
+      std::fprintf(stderr, "tentacle-launch: --kernel-workers-only takes a priority 1..99 and "
+                           "no MANIFEST\n");
+      return 2;
+    }
+    tentacle::launch::KernelWorkerBoost workers(kernel_workers_only);
+    if (!workers.problem().empty()) {
+      spdlog::error("kernel workers: {}", workers.problem());
+      return 1;
+    }
+    spdlog::info("kernel workers at SCHED_FIFO {} ({} so far) until stopped", kernel_workers_only,
+                 workers.raised());
+    while (!app.WaitFor(std::chrono::seconds(1))) {
+    }
+    return 0;
+  }
   if (positional.size() != 1) {
     std::fprintf(stderr, "tentacle-launch: give exactly one MANIFEST (see --help)\n");
     return 2;
