@@ -4,7 +4,8 @@ tentacle_cc_library(NAME detection
   DEPS tentacle::dsp)
 
 tentacle_cc_test(NAME detection_test
-  SRCS test/low_pass_test.cc test/contact_detector_test.cc test/motor_log_test.cc
+  SRCS test/low_pass_test.cc test/contact_detector_test.cc test/irregular_sampling_test.cc
+       test/motor_log_test.cc
   DEPS tentacle::detection LABELS unit)
 # Its own binary: tentacle::alloc_counter replaces the global operator new/delete to count
 # allocations.
@@ -15,6 +16,10 @@ foreach(target detection_test detection_no_alloc_test)
     target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)
   endif()
 endforeach()
+
+# The text-format settings (protobuf), a target of their own so tentacle::detection stays free of
+# it.
+add_subdirectory(settings)
 
 tentacle_cc_benchmark(NAME detection_bench SRCS bench/contact_detector_bench.cc
   DEPS tentacle::detection)

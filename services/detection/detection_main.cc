@@ -1,7 +1,8 @@
 // tentacle-detection: contact events from the motor current. Every motor-state sample of the
 // watched servos goes through the slope detector (mu + k sigma of the baseline slope, more than
-// N consecutive samples, docs/detection.md) with the servo's goal velocity as the motion signal;
-// a detection is published as CONTACT_DETECTED, and the end of that motion as CONTACT_RELEASED.
+// N consecutive grid points, docs/detection.md), placed in time by its bus_time_ns, with the
+// servo's goal velocity as the motion signal; a detection is published as CONTACT_DETECTED, and
+// the end of that motion as CONTACT_RELEASED.
 #include <map>
 #include <mutex>
 
@@ -11,6 +12,7 @@
 #include "tentacle/config/detection_service.pb.h"
 #include "tentacle/config/text_config.h"
 #include "tentacle/detection/contact_detector.h"
+#include "tentacle/detection/contact_detector_settings.h"
 #include "tentacle/transport/clock.h"
 #include "tentacle/transport/writer.h"
 
@@ -20,28 +22,11 @@ namespace msg = tentacle::msg;
 namespace transport = tentacle::transport;
 namespace detection = tentacle::detection;
 
-detection::ContactDetectorConfig FromSettings(const tentacle::config::ContactDetectorSettings& s) {
-  detection::ContactDetectorConfig c;
-  if (s.has_sample_rate_hz()) c.sample_rate_hz = s.sample_rate_hz();
-  if (s.has_median_samples()) c.median_samples = s.median_samples();
-  if (s.has_cutoff_hz()) c.cutoff_hz = s.cutoff_hz();
-  if (s.has_settle_s()) c.settle_s = s.settle_s();
-  if (s.has_baseline_s()) c.baseline_s = s.baseline_s();
-  if (s.has_k()) c.k = s.k();
-  if (s.has_consecutive()) c.consecutive = s.consecutive();
-  if (s.has_robust()) c.robust = s.robust();
-  if (s.has_motion_compensation()) c.motion_compensation = s.motion_compensation();
-  if (s.has_motion_threshold_rad_s()) c.motion_threshold_rad_s = s.motion_threshold_rad_s();
-  if (s.has_min_sigma_ma_s()) c.min_sigma_ma_s = s.min_sigma_ma_s();
-  const std::string problem = detection::ValidateConfig(c);
-  if (!problem.empty()) throw tentacle::config::ConfigError("detector." + problem);
-  return c;
-}
-
 class DetectionService {
  public:
   DetectionService(const tentacle::config::DetectionServiceConfig& config, transport::Node& node)
-      : detector_config_(FromSettings(config.detector())), coil_only_(config.coil_only()) {
+      : detector_config_(detection::ContactDetectorConfigFromSettings(config.detector())),
+        coil_only_(config.coil_only()) {
     if (config.motor_ids_size() == 0) {
       watched_.emplace(1, detection::ContactDetector(detector_config_));
     }
@@ -63,6 +48,7 @@ class DetectionService {
     detection::ContactDetector& detector = it->second;
     const double t_s = static_cast<double>(m.bus_time_ns() - start_ns_) / 1e9;
     const auto before = detector.phase();
+    const auto gaps_before = detector.gaps();
     // The goal velocity, not the present one: a stalled tentacle slows down just as the contact
     // is being confirmed, which must not end the motion.
     // The coiling servo's goal is positive while coiling (the actuation sign convention).
@@ -70,6 +56,10 @@ class DetectionService {
     // The present velocity models the current the motion itself needs (motion compensation).
     auto hit = detector.Update(t_s, m.current_ma(), coil_only_ && goal < 0 ? 0.0 : goal,
                                m.velocity_rad_s());
+    if (detector.gaps() != gaps_before) {
+      spdlog::debug("servo {}: no motor state for more than {} s; detector restarted", m.motor_id(),
+                    detector_config_.max_gap_s);
+    }
     if (detector.phase() != before) {
       spdlog::debug("servo {} at {:.0f} deg: {} -> {} (mu {:.0f}, sigma {:.0f}, threshold {:.0f} "
                     "mA/s; slope {:.0f} mA/s, current {:.0f} mA)",
@@ -92,8 +82,11 @@ class DetectionService {
                    "(mu {:.0f}, sigma {:.0f})",
                    m.motor_id(), m.rotation_deg(), hit->slope_ma_s, hit->threshold_ma_s,
                    hit->mean_ma_s, hit->std_ma_s);
-    } else if (before == detection::Phase::kDetected &&
-               detector.phase() != detection::Phase::kDetected) {
+    }
+    // A sample after a gap can complete the detection on the points inside the gap and then end
+    // the motion, so a detection and its release may come from the same sample.
+    const bool was_detected = hit || before == detection::Phase::kDetected;
+    if (was_detected && detector.phase() != detection::Phase::kDetected) {
       event_.kind(msg::CONTACT_RELEASED);
       event_.motor_id(m.motor_id());
       event_.detection_time_ns(m.bus_time_ns());
@@ -117,11 +110,13 @@ class DetectionService {
 
 int main(int argc, char** argv) {
   tentacle::app::App app("tentacle-detection", "Contact events from the motor-current slope.");
+  // The slope runs in the motor state's listener (docs/realtime.md).
+  app.UseRealtime(60, /*has_loop=*/false);
   if (auto code = app.Parse(argc, argv)) return *code;
   tentacle::config::DetectionServiceConfig config;
   try {
     if (!app.config_path().empty()) tentacle::config::LoadTextFile(app.config_path(), config);
-    FromSettings(config.detector());
+    detection::ContactDetectorConfigFromSettings(config.detector());
   } catch (const std::exception& error) {
     spdlog::error("{}", tentacle::config::InFile(app.config_path(), error.what()));
     return 2;

@@ -1,5 +1,6 @@
 // The contact detector's state machine: idle -> settling -> baseline -> armed -> detected, reset
-// whenever the motion stops or reverses.
+// whenever the motion stops or reverses; one step per point of the time grid the samples are
+// interpolated onto (contact_detector.h says why).
 #include "tentacle/detection/contact_detector.h"
 
 #include <algorithm>
@@ -13,6 +14,8 @@ namespace tentacle::detection {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Grid points this close to a value's time, in periods, are taken to lie on it.
+constexpr double kSnapPeriods = 1e-6;
 
 std::string Describe(double value) {
   std::ostringstream out;
@@ -77,7 +80,27 @@ std::string ValidateConfig(const ContactDetectorConfig& c) {
   if (!std::isfinite(c.min_sigma_ma_s) || c.min_sigma_ma_s < 0.0) {
     return bad("min_sigma_ma_s", c.min_sigma_ma_s, "must be a finite slope >= 0 mA/s");
   }
+  // Two periods at least, or every ordinary interval with a little jitter would be a gap.
+  const double min_gap_s = 2.0 / c.sample_rate_hz;
+  if (!std::isfinite(c.max_gap_s) || c.max_gap_s < min_gap_s) {
+    return bad("max_gap_s", c.max_gap_s,
+               "must be a finite time of at least two grid periods (" + Describe(min_gap_s) +
+                   " s at " + Describe(c.sample_rate_hz) + " Hz)");
+  }
+  if (SamplesIn(c.max_gap_s, c.sample_rate_hz) > kMaxWindowSamples) {
+    return bad("max_gap_s", c.max_gap_s,
+               "is more than " + std::to_string(kMaxWindowSamples) + " grid points");
+  }
   return {};
+}
+
+ContactDetectorConfig PaperRule() {
+  ContactDetectorConfig c;
+  c.cutoff_hz = 15.0;
+  c.settle_s = 0.2;
+  c.baseline_s = 0.5;
+  c.motion_compensation = false;
+  return c;
 }
 
 const char* PhaseName(Phase phase) {
@@ -112,6 +135,10 @@ ContactDetector::ContactDetector(const ContactDetectorConfig& config)
       filter_(config.cutoff_hz, config.sample_rate_hz),
       velocity_filter_(config.cutoff_hz, config.sample_rate_hz),
       settle_samples_(static_cast<int>(SamplesIn(config.settle_s, config.sample_rate_hz))),
+      period_s_(1.0 / config.sample_rate_hz),
+      // A gap within max_gap_s, the medians a bridge waits for, the own point and rounding.
+      max_steps_(static_cast<std::int64_t>(SamplesIn(config.max_gap_s, config.sample_rate_hz)) +
+                 static_cast<std::int64_t>(kBridgeSamples) + 2),
       baseline_(static_cast<std::size_t>(SamplesIn(config.baseline_s, config.sample_rate_hz))),
       baseline_dv_(config.motion_compensation ? baseline_.size() : 0),
       baseline_da_(config.motion_compensation ? baseline_.size() : 0),
@@ -125,6 +152,19 @@ void ContactDetector::Reset() noexcept {
   median_ring_.fill(0.0);
   median_next_ = 0;
   last_current_ma_ = 0.0;
+  last_velocity_rad_s_ = 0.0;
+  grid_origin_s_ = 0.0;
+  grid_next_ = 0;
+  anchor_ = Point{};
+  last_point_t_s_ = 0.0;
+  last_t_s_ = 0.0;
+  last_valid_t_s_ = 0.0;
+  have_time_ = false;
+  history_count_ = 0;
+  history_next_ = 0;
+  bridging_ = false;
+  bridge_judged_ = true;
+  bridge_count_ = 0;
   filtered_ma_ = kNaN;
   slope_ma_s_ = 0.0;
   compared_ma_s_ = 0.0;
@@ -133,7 +173,6 @@ void ContactDetector::Reset() noexcept {
   da_ = 0.0;
   velocity_gain_ = 0.0;
   acceleration_gain_ = 0.0;
-  last_velocity_rad_s_ = 0.0;
   direction_ = 0;
   settle_left_ = 0;
   baseline_count_ = 0;
@@ -144,17 +183,30 @@ void ContactDetector::Reset() noexcept {
   motion_start_s_ = 0.0;
   invalid_samples_ = 0;
   motions_ = 0;
+  gaps_ = 0;
+  grid_steps_ = 0;
 }
 
-double ContactDetector::Despike(double current_ma) noexcept {
+ContactDetector::Point ContactDetector::Despike(double t_s, double current_ma,
+                                                double velocity_rad_s) noexcept {
   const auto n = static_cast<std::size_t>(config_.median_samples);
-  if (n == 1) return current_ma;
   median_ring_[median_next_] = current_ma;
+  median_time_ring_[median_next_] = t_s;
+  median_velocity_ring_[median_next_] = velocity_rad_s;
   median_next_ = median_next_ + 1 == n ? 0 : median_next_ + 1;
+  // The median of n readings estimates the current at the middle one's time, (n - 1) / 2
+  // samples back. Placed at the newest time instead, the median just after a gap would still be
+  // a value from before it, and the rise across the gap would arrive as a step one sample later.
+  const std::size_t newest = median_next_ == 0 ? n - 1 : median_next_ - 1;
+  const std::size_t back = (n - 1) / 2;
+  const std::size_t middle = newest >= back ? newest - back : newest + n - back;
+  Point point{median_time_ring_[middle], current_ma, median_velocity_ring_[middle]};
+  if (n == 1) return point;
   if (n == 3) {
     const double a = median_ring_[0];
     const double b = median_ring_[1];
-    return std::max(std::min(a, b), std::min(std::max(a, b), median_ring_[2]));
+    point.current_ma = std::max(std::min(a, b), std::min(std::max(a, b), median_ring_[2]));
+    return point;
   }
   // Longer windows: pad to kMaxMedianSamples with equally many -inf and +inf, which leaves the
   // median unchanged, and sort with a fixed odd-even transposition network of min/max, so the
@@ -174,7 +226,8 @@ double ContactDetector::Despike(double current_ma) noexcept {
       v[i] = lo;
     }
   }
-  return v[kMaxMedianSamples / 2];
+  point.current_ma = v[kMaxMedianSamples / 2];
+  return point;
 }
 
 void ContactDetector::StartMotion(int direction, double t_s) noexcept {
@@ -346,24 +399,124 @@ std::optional<Detection> ContactDetector::Update(double t_s, double current_ma,
 std::optional<Detection> ContactDetector::Update(double t_s, double current_ma,
                                                  double velocity_rad_s,
                                                  double present_velocity_rad_s) noexcept {
+  if (!std::isfinite(t_s)) {  // no place on the grid: counted, nothing advances
+    ++invalid_samples_;
+    run_ = 0;
+    return std::nullopt;
+  }
+  // Across a long gap (or a clock step back) the filter state and the motion's baseline describe
+  // data too old to extend; start over as on a new motion. This also bounds AdvanceTo().
+  if (primed_ &&
+      (t_s - last_valid_t_s_ > config_.max_gap_s || t_s < last_t_s_ - config_.max_gap_s)) {
+    ++gaps_;
+    EndMotion();
+    primed_ = false;
+    have_time_ = false;
+  }
+  const bool later = !have_time_ || t_s > last_t_s_;
   const bool valid = std::isfinite(current_ma) && std::isfinite(velocity_rad_s) &&
                      (!config_.motion_compensation || std::isfinite(present_velocity_rad_s));
   if (!valid) {
     ++invalid_samples_;
     run_ = 0;
-    if (primed_) {
-      const double sign = config_.directional && direction_ < 0 ? -1.0 : 1.0;
-      const double filtered = filter_.Step(Despike(last_current_ma_));
-      slope_ma_s_ = (filtered - filtered_ma_) * config_.sample_rate_hz * sign;
-      filtered_ma_ = filtered;
-      if (config_.motion_compensation) StepVelocity(last_velocity_rad_s_, sign);
+  }
+  if (!primed_) {
+    if (!valid) {
+      if (later) {
+        last_t_s_ = t_s;
+        have_time_ = true;
+      }
+      return std::nullopt;
     }
-    // Time passes during settling even when the reading is lost.
-    if (phase_ == Phase::kSettling && --settle_left_ <= 0) phase_ = Phase::kBaseline;
+    UpdateMotion(t_s, velocity_rad_s);
+    Prime(t_s, current_ma, present_velocity_rad_s);
+    return Judge(t_s) ? std::optional<Detection>(detection_) : std::nullopt;
+  }
+  if (!later) {  // only the motion bookkeeping sees it
+    if (valid) UpdateMotion(t_s, velocity_rad_s);
     return std::nullopt;
   }
+  last_t_s_ = t_s;
+  // A lost reading enters the running median as the last valid one, as a reading would; time
+  // runs on (the settling clock), its points are not judged, and the motion state is kept.
+  const Point point = valid ? Despike(t_s, current_ma, present_velocity_rad_s)
+                            : Despike(t_s, last_current_ma_, last_velocity_rad_s_);
+  if (valid) {
+    last_current_ma_ = current_ma;
+    last_velocity_rad_s_ = present_velocity_rad_s;
+    last_valid_t_s_ = t_s;
+  }
+  return Feed(point, t_s, valid, velocity_rad_s) ? std::optional<Detection>(detection_)
+                                                 : std::nullopt;
+}
 
-  // Motion bookkeeping first, so the sample is judged within the motion it belongs to.
+// A gap is bridged in a straight line from the mean of the kBridgeSamples medians before it to
+// the mean of the kBridgeSamples after it, each at its mean time; the medians after it wait for
+// that. Unbiased for a current that changes linearly across the gap (the true average slope),
+// with the noise of a mean at each end rather than of one reading.
+bool ContactDetector::Feed(Point point, double t_s, bool valid, double velocity_rad_s) noexcept {
+  // Between single medians (a bridge's end is a mean, half a window back).
+  const bool gap = point.t_s - last_point_t_s_ > kGapPeriods * period_s_;
+  last_point_t_s_ = point.t_s;
+  if (!bridging_ && gap) {
+    bridging_ = true;
+    bridge_judged_ = true;
+    bridge_start_ = HistoryMean();
+    bridge_sum_ = Point{};
+    bridge_count_ = 0;
+  }
+  PushHistory(point);
+  bool judged = valid;
+  if (bridging_) {
+    bridge_sum_.t_s += point.t_s;
+    bridge_sum_.current_ma += point.current_ma;
+    bridge_sum_.velocity_rad_s += point.velocity_rad_s;
+    bridge_judged_ = bridge_judged_ && valid;
+    if (++bridge_count_ < kBridgeSamples) {
+      if (valid) UpdateMotion(t_s, velocity_rad_s);
+      return false;
+    }
+    const auto count = static_cast<double>(bridge_count_);
+    point = Point{bridge_sum_.t_s / count, bridge_sum_.current_ma / count,
+                  bridge_sum_.velocity_rad_s / count};
+    judged = bridge_judged_;
+    anchor_ = bridge_start_;
+    bridging_ = false;
+  }
+  const double half_period_s = 0.5 * period_s_;
+  // The points before this median's own belong to the motion as it was known until now.
+  // At most one detection per motion, and a new motion cannot arm within one sample's points.
+  // (Usually none: checked here, as AdvanceTo() is not worth a call for nothing.)
+  const double next_s = grid_origin_s_ + static_cast<double>(grid_next_) * period_s_;
+  const bool detected = next_s <= point.t_s - half_period_s &&
+                        AdvanceTo(point.t_s - half_period_s, t_s, point, judged);
+  if (valid) UpdateMotion(t_s, velocity_rad_s);
+  const bool own = AdvanceTo(point.t_s + half_period_s, t_s, point, judged);
+  anchor_ = point;
+  return detected || own;
+}
+
+void ContactDetector::PushHistory(const Point& point) noexcept {
+  history_[history_next_] = point;
+  history_next_ = history_next_ + 1 == kBridgeSamples ? 0 : history_next_ + 1;
+  history_count_ = std::min(history_count_ + 1, kBridgeSamples);
+}
+
+ContactDetector::Point ContactDetector::HistoryMean() const noexcept {
+  Point mean;
+  for (std::size_t i = 0; i < history_count_; ++i) {
+    mean.t_s += history_[i].t_s;
+    mean.current_ma += history_[i].current_ma;
+    mean.velocity_rad_s += history_[i].velocity_rad_s;
+  }
+  const auto count = static_cast<double>(history_count_);  // >= 1 once primed
+  mean.t_s /= count;
+  mean.current_ma /= count;
+  mean.velocity_rad_s /= count;
+  return mean;
+}
+
+void ContactDetector::UpdateMotion(double t_s, double velocity_rad_s) noexcept {
   const double moving = config_.motion_threshold_rad_s;
   const int direction = velocity_rad_s > moving ? 1 : (velocity_rad_s < -moving ? -1 : 0);
   if (direction == 0) {
@@ -371,38 +524,98 @@ std::optional<Detection> ContactDetector::Update(double t_s, double current_ma,
   } else if (phase_ == Phase::kIdle || direction != direction_) {
     StartMotion(direction, t_s);
   }
+}
 
+void ContactDetector::Prime(double t_s, double current_ma, double present_velocity_rad_s) noexcept {
   // The filter runs through idle time and across motions: the current is one continuous signal,
-  // and restarting the filter at each motion start would itself create a slope transient.
-  if (!primed_) {
-    median_ring_.fill(current_ma);
-    median_next_ = 0;
-    filter_.Prime(current_ma);
-    filtered_ma_ = current_ma;
-    velocity_filter_.Prime(present_velocity_rad_s);
-    filtered_velocity_ = present_velocity_rad_s;
-    dv_ = 0.0;
-    da_ = 0.0;
-    primed_ = true;
-    slope_ma_s_ = 0.0;
-  } else {
-    const double filtered = filter_.Step(Despike(current_ma));
-    const double sign = config_.directional && direction_ < 0 ? -1.0 : 1.0;
-    slope_ma_s_ = (filtered - filtered_ma_) * config_.sample_rate_hz * sign;
-    filtered_ma_ = filtered;
-    if (config_.motion_compensation) StepVelocity(present_velocity_rad_s, sign);
+  // and restarting the filter at each motion start would itself create a slope transient. Only
+  // the first sample and a gap over max_gap_s prime it. The median's window is filled as if the
+  // reading had been there a whole window, one grid period apart, so the next median stands for
+  // this sample's time.
+  const auto n = static_cast<std::size_t>(config_.median_samples);
+  median_ring_.fill(current_ma);
+  median_velocity_ring_.fill(present_velocity_rad_s);
+  for (std::size_t i = 0; i < n; ++i) {
+    median_time_ring_[i] = t_s - static_cast<double>(n - 1 - i) * period_s_;
   }
+  median_next_ = 0;
+  const double middle_s = t_s - static_cast<double>((n - 1) / 2) * period_s_;
+  filter_.Prime(current_ma);
+  filtered_ma_ = current_ma;
+  velocity_filter_.Prime(present_velocity_rad_s);
+  filtered_velocity_ = present_velocity_rad_s;
+  dv_ = 0.0;
+  da_ = 0.0;
+  primed_ = true;
+  slope_ma_s_ = 0.0;
+  compared_ma_s_ = 0.0;
+  // The median this reading stands for is grid point 0.
+  grid_origin_s_ = middle_s;
+  grid_next_ = 1;
+  ++grid_steps_;
+  anchor_ = Point{middle_s, current_ma, present_velocity_rad_s};
+  last_point_t_s_ = middle_s;
+  history_count_ = 0;
+  history_next_ = 0;
+  PushHistory(anchor_);
+  bridging_ = false;
   last_current_ma_ = current_ma;
   last_velocity_rad_s_ = present_velocity_rad_s;
-  compared_ma_s_ = slope_ma_s_;
+  last_t_s_ = t_s;
+  last_valid_t_s_ = t_s;
+  have_time_ = true;
+}
 
+bool ContactDetector::AdvanceTo(double limit_s, double t_s, const Point& to, bool judged) noexcept {
+  bool detected = false;
+  const double span_s = to.t_s - anchor_.t_s;  // > 0 whenever a point lies before to.t_s
+  // A point within rounding of the median's time takes it as it is, so uniform input feeds the
+  // filter exactly the readings (the per-sample detector, bit for bit).
+  const double snap_s = kSnapPeriods * period_s_;
+  // Bounded by max_steps_ as well as by time, so no input can make one call run away.
+  for (std::int64_t i = 0; i < max_steps_; ++i) {
+    // From the origin, not accumulated, so rounding does not add up over a long run.
+    const double g_s = grid_origin_s_ + static_cast<double>(grid_next_) * period_s_;
+    if (!(g_s <= limit_s)) break;
+    ++grid_next_;
+    double x = to.current_ma;
+    double v = to.velocity_rad_s;
+    if (to.t_s - g_s > snap_s) {
+      const double w = (g_s - anchor_.t_s) / span_s;
+      x = anchor_.current_ma + (to.current_ma - anchor_.current_ma) * w;
+      v = anchor_.velocity_rad_s + (to.velocity_rad_s - anchor_.velocity_rad_s) * w;
+    }
+    detected = Step(t_s, x, v, judged) || detected;
+  }
+  return detected;
+}
+
+bool ContactDetector::Step(double t_s, double value_ma, double velocity_rad_s,
+                           bool judged) noexcept {
+  ++grid_steps_;
+  const double sign = config_.directional && direction_ < 0 ? -1.0 : 1.0;
+  const double filtered = filter_.Step(value_ma);
+  slope_ma_s_ = (filtered - filtered_ma_) * config_.sample_rate_hz * sign;
+  filtered_ma_ = filtered;
+  if (config_.motion_compensation) StepVelocity(velocity_rad_s, sign);
+  if (!judged) {
+    run_ = 0;
+    // Time passes during settling even when the reading is lost.
+    if (phase_ == Phase::kSettling && --settle_left_ <= 0) phase_ = Phase::kBaseline;
+    return false;
+  }
+  compared_ma_s_ = slope_ma_s_;
+  return Judge(t_s);
+}
+
+bool ContactDetector::Judge(double t_s) noexcept {
   switch (phase_) {
     case Phase::kIdle:
     case Phase::kDetected:
-      return std::nullopt;
+      return false;
     case Phase::kSettling:
       if (--settle_left_ <= 0) phase_ = Phase::kBaseline;
-      return std::nullopt;
+      return false;
     case Phase::kBaseline:
       if (config_.motion_compensation) {
         baseline_dv_[baseline_count_] = dv_;
@@ -410,7 +623,7 @@ std::optional<Detection> ContactDetector::Update(double t_s, double current_ma,
       }
       baseline_[baseline_count_++] = slope_ma_s_;
       if (baseline_count_ == baseline_.size()) FinishBaseline();
-      return std::nullopt;
+      return false;
     case Phase::kArmed:
       break;
   }
@@ -420,21 +633,20 @@ std::optional<Detection> ContactDetector::Update(double t_s, double current_ma,
   }
   if (!(compared_ma_s_ > threshold_ma_s_)) {
     run_ = 0;
-    return std::nullopt;
+    return false;
   }
-  if (++run_ <= config_.consecutive) return std::nullopt;
+  if (++run_ <= config_.consecutive) return false;
   phase_ = Phase::kDetected;
-  Detection detection;
-  detection.t_s = t_s;
-  detection.slope_ma_s = compared_ma_s_;
-  detection.velocity_gain = velocity_gain_;
-  detection.acceleration_gain = acceleration_gain_;
-  detection.threshold_ma_s = threshold_ma_s_;
-  detection.mean_ma_s = mean_ma_s_;
-  detection.std_ma_s = std_ma_s_;
-  detection.filtered_ma = filtered_ma_;
-  detection.motion_start_s = motion_start_s_;
-  return detection;
+  detection_.t_s = t_s;
+  detection_.slope_ma_s = compared_ma_s_;
+  detection_.velocity_gain = velocity_gain_;
+  detection_.acceleration_gain = acceleration_gain_;
+  detection_.threshold_ma_s = threshold_ma_s_;
+  detection_.mean_ma_s = mean_ma_s_;
+  detection_.std_ma_s = std_ma_s_;
+  detection_.filtered_ma = filtered_ma_;
+  detection_.motion_start_s = motion_start_s_;
+  return true;
 }
 
 }  // namespace tentacle::detection

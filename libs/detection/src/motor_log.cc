@@ -220,6 +220,7 @@ std::vector<Detection> DetectInLog(const MotorLog& log, const ContactDetectorCon
     summary->motions = detector.motions();
     summary->armed_motions = armed;
     summary->invalid_samples = detector.invalid_samples();
+    summary->gaps = detector.gaps();
   }
   return detections;
 }

@@ -1,6 +1,8 @@
 // Unit tests of the contact detector on seeded synthetic currents: a clean contact and its delay,
 // spikes, once-per-motion, reset on stop and reversal, the robust baseline against the paper's
-// failure mode, a speed-up that is not a contact, bad configs and non-finite samples.
+// failure mode, a speed-up that is not a contact, bad configs and non-finite samples. The
+// behavioural tests run the paper's rule on 500 Hz signals (Paper500(), the library's defaults
+// when they were written); irregular_sampling_test.cc runs the rig's defaults at 1 kHz.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -29,10 +31,17 @@ using synthetic::Window;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kStartS = 0.5;    // motion start in every scenario
-constexpr double kContactS = 2.0;  // contact onset; the default detector is armed from 1.2 s
+constexpr double kContactS = 2.0;  // contact onset; Paper500() is armed from 1.2 s
 constexpr double kVelocityRadS = 1.0;
 // The paper's mean detection delay; ours must not be worse at 500 Hz.
 constexpr double kPaperDelayS = 0.128;
+
+// The paper's rule on a 500 Hz grid, the rate of the synthetic signals (synthetic::Scenario).
+ContactDetectorConfig Paper500() {
+  ContactDetectorConfig config = PaperRule();
+  config.sample_rate_hz = 500.0;
+  return config;
+}
 
 std::vector<Detection> Detect(const ContactDetectorConfig& config,
                               const std::vector<Sample>& samples) {
@@ -55,9 +64,38 @@ Scenario ContactScenario(double rate_ma_s, std::uint32_t seed) {
   return s;
 }
 
-TEST(ContactDetectorConfig, DefaultsAreValid) {
-  EXPECT_EQ(ValidateConfig(ContactDetectorConfig{}), "");
-  ContactDetector detector{ContactDetectorConfig{}};
+TEST(ContactDetectorConfig, DefaultsAreTheRigsAndValid) {
+  const ContactDetectorConfig c;
+  EXPECT_EQ(ValidateConfig(c), "");
+  // deploy/sim-rig/detection.txtpb relies on these (detection_settings_test loads it).
+  EXPECT_EQ(c.sample_rate_hz, 500.0);
+  EXPECT_EQ(c.cutoff_hz, 3.0);
+  EXPECT_EQ(c.settle_s, 0.6);
+  EXPECT_EQ(c.baseline_s, 0.4);
+  EXPECT_EQ(c.k, 4.0);
+  EXPECT_EQ(c.consecutive, 3);
+  EXPECT_TRUE(c.motion_compensation);
+  EXPECT_FALSE(c.robust);
+  EXPECT_EQ(c.max_gap_s, 0.25);
+  ContactDetector detector{c};
+  EXPECT_EQ(detector.baseline_samples(), 200);
+  EXPECT_EQ(detector.settle_samples(), 300);
+}
+
+TEST(ContactDetectorConfig, PaperRuleIsThePlainRuleOnTheSameGrid) {
+  const ContactDetectorConfig paper = PaperRule();
+  EXPECT_EQ(ValidateConfig(paper), "");
+  EXPECT_FALSE(paper.motion_compensation);
+  EXPECT_EQ(paper.cutoff_hz, 15.0);
+  EXPECT_EQ(paper.settle_s, 0.2);
+  EXPECT_EQ(paper.baseline_s, 0.5);
+  const ContactDetectorConfig defaults;
+  EXPECT_EQ(paper.sample_rate_hz, defaults.sample_rate_hz);
+  EXPECT_EQ(paper.k, defaults.k);
+  EXPECT_EQ(paper.consecutive, defaults.consecutive);
+  EXPECT_EQ(paper.median_samples, defaults.median_samples);
+  EXPECT_EQ(paper.robust, defaults.robust);
+  ContactDetector detector{Paper500()};
   EXPECT_EQ(detector.baseline_samples(), 250);
   EXPECT_EQ(detector.settle_samples(), 100);
 }
@@ -72,8 +110,8 @@ TEST(ContactDetectorConfig, RejectsBadValuesNamingTheField) {
       {"sample_rate_hz", [](ContactDetectorConfig& c) { c.sample_rate_hz = 0.0; }},
       {"cutoff_hz", [](ContactDetectorConfig& c) { c.cutoff_hz = kNaN; }},
       {"cutoff_hz", [](ContactDetectorConfig& c) { c.cutoff_hz = 0.0; }},
-      {"cutoff_hz", [](ContactDetectorConfig& c) { c.cutoff_hz = 250.0; }},  // = Nyquist at 500
-      {"cutoff_hz", [](ContactDetectorConfig& c) { c.cutoff_hz = 300.0; }},
+      {"cutoff_hz", [](ContactDetectorConfig& c) { c.cutoff_hz = 500.0; }},  // = Nyquist at 1000
+      {"cutoff_hz", [](ContactDetectorConfig& c) { c.cutoff_hz = 600.0; }},
       {"median_samples", [](ContactDetectorConfig& c) { c.median_samples = 2; }},
       {"median_samples", [](ContactDetectorConfig& c) { c.median_samples = 9; }},
       {"median_samples", [](ContactDetectorConfig& c) { c.median_samples = 0; }},
@@ -81,7 +119,7 @@ TEST(ContactDetectorConfig, RejectsBadValuesNamingTheField) {
       {"settle_s", [](ContactDetectorConfig& c) { c.settle_s = kNaN; }},
       {"baseline_s", [](ContactDetectorConfig& c) { c.baseline_s = kNaN; }},
       {"baseline_s", [](ContactDetectorConfig& c) { c.baseline_s = 0.0; }},
-      {"baseline_s", [](ContactDetectorConfig& c) { c.baseline_s = 0.01; }},  // 5 samples
+      {"baseline_s", [](ContactDetectorConfig& c) { c.baseline_s = 0.005; }},  // 5 samples
       {"k", [](ContactDetectorConfig& c) { c.k = 0.0; }},
       {"k", [](ContactDetectorConfig& c) { c.k = -4.0; }},
       {"k", [](ContactDetectorConfig& c) { c.k = kNaN; }},
@@ -90,6 +128,10 @@ TEST(ContactDetectorConfig, RejectsBadValuesNamingTheField) {
       {"motion_threshold_rad_s", [](ContactDetectorConfig& c) { c.motion_threshold_rad_s = kNaN; }},
       {"motion_threshold_rad_s", [](ContactDetectorConfig& c) { c.motion_threshold_rad_s = -1; }},
       {"min_sigma_ma_s", [](ContactDetectorConfig& c) { c.min_sigma_ma_s = -1.0; }},
+      {"max_gap_s", [](ContactDetectorConfig& c) { c.max_gap_s = kNaN; }},
+      {"max_gap_s", [](ContactDetectorConfig& c) { c.max_gap_s = 0.0; }},
+      {"max_gap_s", [](ContactDetectorConfig& c) { c.max_gap_s = 0.0015; }},  // < 2 periods
+      {"max_gap_s", [](ContactDetectorConfig& c) { c.max_gap_s = 1e4; }},     // > 2^20 points
   };
   for (const Case& test : cases) {
     ContactDetectorConfig config;
@@ -108,15 +150,15 @@ TEST(ContactDetectorConfig, RejectsBadValuesNamingTheField) {
   EXPECT_NE(ValidateConfig(short_baseline).find("5 samples"), std::string::npos)
       << ValidateConfig(short_baseline);
   ContactDetectorConfig above_nyquist;
-  above_nyquist.cutoff_hz = 300.0;
+  above_nyquist.cutoff_hz = 600.0;
   EXPECT_NE(ValidateConfig(above_nyquist).find("Nyquist"), std::string::npos);
 }
 
 TEST(ContactDetector, CleanContactIsDetectedOnceWithinThePapersDelay) {
-  std::printf("detection delay on one seeded contact (500 Hz, default config):\n");
+  std::printf("detection delay on one seeded contact (500 Hz, the paper's rule):\n");
   double previous_delay_s = 1.0;
   for (const double rate_ma_s : {500.0, 1000.0, 2000.0}) {
-    const auto detections = Detect(ContactDetectorConfig{}, Render(ContactScenario(rate_ma_s, 7)));
+    const auto detections = Detect(Paper500(), Render(ContactScenario(rate_ma_s, 7)));
     ASSERT_EQ(detections.size(), 1u) << rate_ma_s << " mA/s";
     const Detection& d = detections.front();
     const double delay_s = d.t_s - kContactS;
@@ -130,7 +172,7 @@ TEST(ContactDetector, CleanContactIsDetectedOnceWithinThePapersDelay) {
     previous_delay_s = delay_s;
     EXPECT_GT(d.slope_ma_s, d.threshold_ma_s);
     EXPECT_NEAR(d.threshold_ma_s, d.mean_ma_s + 4.0 * d.std_ma_s, 1e-9);
-    EXPECT_GE(d.std_ma_s, ContactDetectorConfig{}.min_sigma_ma_s);
+    EXPECT_GE(d.std_ma_s, Paper500().min_sigma_ma_s);
     EXPECT_DOUBLE_EQ(d.motion_start_s, kStartS);
     EXPECT_NEAR(d.filtered_ma, synthetic::kMovingMa + rate_ma_s * delay_s, 40.0);
   }
@@ -138,15 +180,14 @@ TEST(ContactDetector, CleanContactIsDetectedOnceWithinThePapersDelay) {
 
 TEST(ContactDetector, DetectsNineOutOfTenContactsOverSeeds) {
   // The paper reports > 90 % success on a 200 g object; here over 100 seeded noise draws.
-  std::printf("detection over 100 seeds (500 Hz, default config):\n");
+  std::printf("detection over 100 seeds (500 Hz, the paper's rule):\n");
   for (const double rate_ma_s : {500.0, 1000.0, 2000.0}) {
     int hits = 0;
     int early = 0;
     double sum_delay_s = 0.0;
     double max_delay_s = 0.0;
     for (std::uint32_t seed = 100; seed < 200; ++seed) {
-      const auto detections =
-          Detect(ContactDetectorConfig{}, Render(ContactScenario(rate_ma_s, seed)));
+      const auto detections = Detect(Paper500(), Render(ContactScenario(rate_ma_s, seed)));
       if (detections.empty()) continue;
       const double delay_s = detections.front().t_s - kContactS;
       if (delay_s < 0.0) {
@@ -172,7 +213,7 @@ TEST(ContactDetector, FalseAlarmsOnNoiseAloneAreRare) {
   for (std::uint32_t seed = 500; seed < 600; ++seed) {
     Scenario s = ContactScenario(0.0, seed);
     s.duration_s = 11.2;
-    false_alarms += static_cast<int>(Detect(ContactDetectorConfig{}, Render(s)).size());
+    false_alarms += static_cast<int>(Detect(Paper500(), Render(s)).size());
   }
   std::printf("false alarms: %d of 100 motions with 10 s armed on noise alone\n", false_alarms);
   EXPECT_LE(false_alarms, 8);
@@ -182,7 +223,7 @@ TEST(ContactDetector, AtAPythonLoopRateTheDelayApproachesThePapersFigure) {
   // The paper blames the 128 ms mostly on the consecutive-sample rule; four samples take 128 ms
   // at 31.25 Hz, a plausible rate for a Python loop polling the servos (our inference: the paper
   // gives no rate). Run the same detector there (cutoff scaled down to stay below Nyquist).
-  ContactDetectorConfig config;
+  ContactDetectorConfig config = Paper500();
   config.sample_rate_hz = 31.25;
   config.cutoff_hz = 5.0;
   double sum_delay_s = 0.0;
@@ -214,13 +255,13 @@ TEST(ContactDetector, IsolatedSingleSampleSpikesAreNotContacts) {
     samples[i].current_ma += (spikes % 3 == 2 ? -300.0 : 300.0);
   }
   ASSERT_EQ(spikes, 30);
-  EXPECT_TRUE(Detect(ContactDetectorConfig{}, samples).empty());
-  ContactDetectorConfig robust;
+  EXPECT_TRUE(Detect(Paper500(), samples).empty());
+  ContactDetectorConfig robust = Paper500();
   robust.robust = true;
   EXPECT_TRUE(Detect(robust, samples).empty());
   // Why the running median is there: without it the low-pass turns each glitch into several
   // samples of steep slope, and the consecutive-sample rule alone lets them through.
-  ContactDetectorConfig no_median;
+  ContactDetectorConfig no_median = Paper500();
   no_median.median_samples = 1;
   EXPECT_FALSE(Detect(no_median, samples).empty());
 }
@@ -229,7 +270,7 @@ TEST(ContactDetector, RunningMedianRemovesSpikesShorterThanHalfItsWindow) {
   // On a constant current, a spike the median removes leaves the filtered current exactly flat.
   for (const int median : {1, 3, 5, 7}) {
     for (int width = 1; width <= 3; ++width) {
-      ContactDetectorConfig config;
+      ContactDetectorConfig config = Paper500();
       config.median_samples = median;
       ContactDetector detector(config);
       double max_deviation_ma = 0.0;
@@ -254,7 +295,7 @@ TEST(ContactDetector, ReportsOnlyOncePerMotion) {
     return MotionCurrentMa(t, kStartS) + ContactRiseMa(t, kContactS, 1000.0, 300.0) +
            ContactRiseMa(t, 3.0, 2000.0, 600.0);
   };
-  ContactDetector detector{ContactDetectorConfig{}};
+  ContactDetector detector{Paper500()};
   int detections = 0;
   for (const Sample& sample : Render(s)) {
     if (detector.Update(sample.t_s, sample.current_ma, sample.velocity_rad_s)) ++detections;
@@ -278,7 +319,7 @@ TEST(ContactDetector, StopResetsAndTheNextMotionDetectsAgain) {
   s.velocity_rad_s = [](double t) {
     return Window(t, kStartS, 2.5, kVelocityRadS) + Window(t, 3.0, 9.0, kVelocityRadS);
   };
-  ContactDetector detector{ContactDetectorConfig{}};
+  ContactDetector detector{Paper500()};
   std::vector<Detection> detections;
   for (const Sample& sample : Render(s)) {
     if (auto d = detector.Update(sample.t_s, sample.current_ma, sample.velocity_rad_s)) {
@@ -301,7 +342,7 @@ TEST(ContactDetector, StopResetsAndTheNextMotionDetectsAgain) {
 }
 
 TEST(ContactDetector, StopDuringTheBaselineRestartsIt) {
-  ContactDetector detector{ContactDetectorConfig{}};
+  ContactDetector detector{Paper500()};
   // 0.8 s of motion (settling 0.2 s, then 0.6 s > 0.5 s baseline would arm) with a 1-sample stop
   // at 0.5 s: the baseline must start over, so the detector is not armed at the end.
   for (int i = 0; i < 400; ++i) {
@@ -326,7 +367,7 @@ TEST(ContactDetector, ReversalResetsAndTheLoadIsJudgedInTheNewDirection) {
     return Window(t, kStartS, 2.5, kVelocityRadS) + Window(t, 2.5, 9.0, -kVelocityRadS);
   };
   const std::vector<Sample> samples = Render(s);
-  ContactDetector detector{ContactDetectorConfig{}};
+  ContactDetector detector{Paper500()};
   std::vector<Detection> detections;
   for (const Sample& sample : samples) {
     if (auto d = detector.Update(sample.t_s, sample.current_ma, sample.velocity_rad_s)) {
@@ -345,7 +386,7 @@ TEST(ContactDetector, ReversalResetsAndTheLoadIsJudgedInTheNewDirection) {
   EXPECT_EQ(detector.motions(), 2);
 
   // Undirected, the reverse contact is a falling current and is not a rise.
-  ContactDetectorConfig undirected;
+  ContactDetectorConfig undirected = Paper500();
   undirected.directional = false;
   const auto plain = Detect(undirected, samples);
   ASSERT_EQ(plain.size(), 1u);
@@ -365,8 +406,8 @@ Scenario BaselineBumpScenario(std::uint32_t seed) {
 
 TEST(ContactDetector, RobustBaselineFindsTheContactThePlainRuleMisses) {
   const std::vector<Sample> samples = Render(BaselineBumpScenario(8));
-  ContactDetectorConfig plain;
-  ContactDetectorConfig robust;
+  ContactDetectorConfig plain = Paper500();
+  ContactDetectorConfig robust = Paper500();
   robust.robust = true;
 
   ContactDetector plain_detector(plain);
@@ -414,15 +455,15 @@ Scenario SpeedUpScenario(std::uint32_t seed, bool with_contact) {
 }
 
 TEST(ContactDetector, SpeedingUpIsNotAContact) {
-  ContactDetectorConfig robust;
+  ContactDetectorConfig robust = Paper500();
   robust.robust = true;
   for (std::uint32_t seed : {41u, 42u, 43u}) {
     const auto speed_up = Render(SpeedUpScenario(seed, false));
-    EXPECT_TRUE(Detect(ContactDetectorConfig{}, speed_up).empty()) << seed;
+    EXPECT_TRUE(Detect(Paper500(), speed_up).empty()) << seed;
     EXPECT_TRUE(Detect(robust, speed_up).empty()) << seed;
     // The same motion with a real contact after the speed-up is still found, by both.
     const auto contact = Render(SpeedUpScenario(seed, true));
-    for (const auto& config : {ContactDetectorConfig{}, robust}) {
+    for (const auto& config : {Paper500(), robust}) {
       const auto detections = Detect(config, contact);
       ASSERT_EQ(detections.size(), 1u) << seed;
       EXPECT_GT(detections[0].t_s, 3.0);
@@ -461,8 +502,8 @@ Scenario WanderingUserScenario(std::uint32_t seed, bool contact) {
 }
 
 TEST(ContactDetector, MotionCompensationTakesTheUsersSpeedOutOfTheSlope) {
-  ContactDetectorConfig plain;
-  ContactDetectorConfig compensated;
+  ContactDetectorConfig plain = Paper500();
+  ContactDetectorConfig compensated = Paper500();
   compensated.motion_compensation = true;
   double plain_delay_sum_s = 0.0, compensated_delay_sum_s = 0.0, max_delay_s = 0.0;
   int plain_found = 0;
@@ -502,10 +543,10 @@ TEST(ContactDetector, MotionCompensationTakesTheUsersSpeedOutOfTheSlope) {
 
 TEST(ContactDetector, MotionCompensationWithoutSpeedChangesIsThePlainRule) {
   // A constant speed gives nothing to fit: the gains are 0 and the detection is the plain one.
-  ContactDetectorConfig compensated;
+  ContactDetectorConfig compensated = Paper500();
   compensated.motion_compensation = true;
   const auto samples = Render(ContactScenario(1000.0, 7));
-  const auto plain = Detect(ContactDetectorConfig{}, samples);
+  const auto plain = Detect(Paper500(), samples);
   const auto fitted = Detect(compensated, samples);
   ASSERT_EQ(plain.size(), 1u);
   ASSERT_EQ(fitted.size(), 1u);
@@ -517,7 +558,7 @@ TEST(ContactDetector, MotionCompensationWithoutSpeedChangesIsThePlainRule) {
 
 // Reference statistics computed here independently (sorting, not nth_element).
 void ExpectBaselineStatistics(bool robust, double baseline_s) {
-  ContactDetectorConfig config;
+  ContactDetectorConfig config = Paper500();
   config.robust = robust;
   config.baseline_s = baseline_s;
   ContactDetector detector(config);
@@ -563,7 +604,7 @@ TEST(ContactDetector, BaselineStatisticsMatchAReference) {
 
 TEST(ContactDetector, FlatBaselineUsesTheSigmaFloor) {
   // A noiseless, constant current: sigma is 0, so the floor alone sets the margin.
-  ContactDetector detector{ContactDetectorConfig{}};
+  ContactDetector detector{Paper500()};
   for (int i = 0; i < 700; ++i) detector.Update(i / 500.0, 60.0, kVelocityRadS);
   ASSERT_EQ(detector.phase(), Phase::kArmed);
   EXPECT_DOUBLE_EQ(detector.std_ma_s(), 30.0);
@@ -584,7 +625,7 @@ TEST(ContactDetector, NonFiniteSamplesDoNotPoisonTheState) {
   samples[910].velocity_rad_s = kNaN;
   samples[400].velocity_rad_s = kNaN;  // during settling
 
-  ContactDetector detector{ContactDetectorConfig{}};
+  ContactDetector detector{Paper500()};
   std::vector<Detection> detections;
   std::int64_t expected_invalid = 0;
   for (const Sample& s : samples) {
@@ -615,7 +656,7 @@ TEST(ContactDetector, NonFiniteSamplesDoNotPoisonTheState) {
 }
 
 TEST(ContactDetector, NaNBeforeTheFirstReadingLeavesTheFilterUnprimed) {
-  ContactDetector detector{ContactDetectorConfig{}};
+  ContactDetector detector{Paper500()};
   EXPECT_FALSE(detector.Update(0.0, kNaN, kVelocityRadS));
   EXPECT_TRUE(std::isnan(detector.filtered_ma()));
   EXPECT_EQ(detector.phase(), Phase::kIdle);
@@ -626,7 +667,7 @@ TEST(ContactDetector, NaNBeforeTheFirstReadingLeavesTheFilterUnprimed) {
 }
 
 TEST(ContactDetector, ResetForgetsEverything) {
-  ContactDetector detector{ContactDetectorConfig{}};
+  ContactDetector detector{Paper500()};
   const auto samples = Render(ContactScenario(1000.0, 71));
   int first = 0;
   for (const Sample& s : samples)
@@ -646,7 +687,7 @@ TEST(ContactDetector, ConsecutiveCountIsMoreThanN) {
   // With a noiseless ramp the slope stays above threshold from some sample on; detection must come
   // exactly `consecutive` samples after the first sample above it (the N+1-th in a row).
   for (const int consecutive : {0, 1, 3, 10}) {
-    ContactDetectorConfig config;
+    ContactDetectorConfig config = Paper500();
     config.consecutive = consecutive;
     config.median_samples = 1;
     ContactDetector detector(config);

@@ -169,12 +169,16 @@ TEST(DetectInLog, MatchesTheDetectorAndTreatsAVelocityFreeLogAsOneMotion) {
   for (const auto& sample : synthetic::Render(s)) {
     log.rows.push_back({sample.t_s, sample.current_ma, sample.velocity_rad_s, 0});
   }
+  // The paper's rule on the 500 Hz grid of the synthetic log (the figures below are its).
+  ContactDetectorConfig config = PaperRule();
+  config.sample_rate_hz = 500.0;
   LogRunSummary summary;
-  const auto with_velocity = DetectInLog(log, ContactDetectorConfig{}, &summary);
+  const auto with_velocity = DetectInLog(log, config, &summary);
   ASSERT_EQ(with_velocity.size(), 1u);
   EXPECT_EQ(summary.motions, 1);
   EXPECT_EQ(summary.armed_motions, 1);
   EXPECT_EQ(summary.invalid_samples, 0);
+  EXPECT_EQ(summary.gaps, 0);
   EXPECT_GT(with_velocity[0].t_s, 2.0);
   EXPECT_LT(with_velocity[0].t_s, 2.128);
   EXPECT_DOUBLE_EQ(with_velocity[0].motion_start_s, 0.5);
@@ -185,7 +189,7 @@ TEST(DetectInLog, MatchesTheDetectorAndTreatsAVelocityFreeLogAsOneMotion) {
   for (const auto& row : log.rows) {
     if (row.t_s >= 0.5) no_velocity.rows.push_back(row);
   }
-  const auto without_velocity = DetectInLog(no_velocity, ContactDetectorConfig{});
+  const auto without_velocity = DetectInLog(no_velocity, config);
   ASSERT_EQ(without_velocity.size(), 1u);
   EXPECT_DOUBLE_EQ(without_velocity[0].motion_start_s, no_velocity.rows.front().t_s);
   EXPECT_DOUBLE_EQ(without_velocity[0].t_s, with_velocity[0].t_s);

@@ -1,6 +1,8 @@
 // Runs the real tentacle-detect binary as a process on CSV logs this test writes: a known contact
-// must come out as one row (CSV) or one object (JSON) at the right time, the options must take
-// effect, and every bad input must fail with a non-zero exit and a message naming the line.
+// must come out as one row (CSV) or one object (JSON) at the right time, the defaults must be the
+// library's (the rig's), --config must read the service's file with the flags over it, rows
+// must be placed by their t_s, the options must take effect, and every bad input must fail with
+// a non-zero exit and a message naming the line.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -67,9 +69,11 @@ Result RunTool(const std::vector<std::string>& args) {
   return result;
 }
 
-// A 4 s log at 500 Hz: motion from 0.5 s, contact at 2.0 s (1 A/s), or a bump in the baseline
-// that hides the contact from the plain rule. Columns deliberately out of order, plus an extra.
-std::string ContactCsv(bool with_velocity, bool baseline_bump, double from_s = 0.0) {
+// A 4 s log at 500 Hz: motion from 0.5 s, contact at 2.0 s (1 A/s), or a bump in the paper
+// rule's baseline that hides the contact from it. Columns deliberately out of order, plus an
+// extra. `skip` drops rows (gaps in the log's time).
+std::string ContactCsv(bool with_velocity, bool baseline_bump, double from_s = 0.0,
+                       bool (*skip)(double t_s) = nullptr) {
   synthetic::Scenario s;
   s.seed = 123;
   s.current_ma = [baseline_bump](double t) {
@@ -83,7 +87,7 @@ std::string ContactCsv(bool with_velocity, bool baseline_bump, double from_s = 0
   csv << (with_velocity ? "position,current_ma,velocity,t_s\n" : "current_ma,t_s\n");
   int position = 0;
   for (const auto& sample : synthetic::Render(s)) {
-    if (sample.t_s < from_s) continue;
+    if (sample.t_s < from_s || (skip != nullptr && skip(sample.t_s))) continue;
     if (with_velocity) csv << position++ << ',';
     csv << sample.current_ma << ',';
     if (with_velocity) csv << sample.velocity_rad_s << ',';
@@ -155,14 +159,22 @@ TEST(DetectTool, WithoutVelocityTheLogIsOneMotion) {
   std::remove(path.c_str());
 }
 
+// The paper's rule on the logs' 500 Hz: the settings the figures of these tests were made with.
+const std::vector<std::string> kPaper500 = {"--paper-rule", "--rate", "500"};
+
+std::vector<std::string> With(std::vector<std::string> args, const std::vector<std::string>& more) {
+  args.insert(args.end(), more.begin(), more.end());
+  return args;
+}
+
 TEST(DetectTool, OptionsTakeEffect) {
   const std::string bump = TempPath("bump.csv");
   WriteFile(bump, ContactCsv(true, true));
   // The paper's failure mode: the plain rule misses, --robust finds it.
-  const Result plain = RunTool({"--input", bump});
+  const Result plain = RunTool(With({"--input", bump}, kPaper500));
   ASSERT_EQ(plain.exit_code, 0) << plain.err;
   EXPECT_EQ(plain.out.size(), 1u) << "header only";
-  const Result robust = RunTool({"--input", bump, "--robust"});
+  const Result robust = RunTool(With({"--input", bump, "--robust"}, kPaper500));
   ASSERT_EQ(robust.exit_code, 0) << robust.err;
   EXPECT_EQ(robust.out.size(), 2u);
   // A huge k hides the contact.
@@ -172,9 +184,10 @@ TEST(DetectTool, OptionsTakeEffect) {
   ASSERT_EQ(strict.exit_code, 0) << strict.err;
   EXPECT_EQ(strict.out.size(), 1u);
   // More consecutive samples: found later.
-  const Result first = RunTool({"--input", clean});
-  const Result later =
-      RunTool({"--input", clean, "--consecutive", "20", "--baseline-s=0.3", "--cutoff-hz", "12"});
+  const Result first = RunTool(With({"--input", clean}, kPaper500));
+  const Result later = RunTool(
+      With({"--input", clean, "--consecutive", "20", "--baseline-s=0.3", "--cutoff-hz", "12"},
+           kPaper500));
   ASSERT_EQ(first.out.size(), 2u);
   ASSERT_EQ(later.out.size(), 2u) << later.err;
   EXPECT_GT(std::stod(SplitCsv(later.out[1])[0]), std::stod(SplitCsv(first.out[1])[0]));
@@ -231,7 +244,7 @@ TEST(DetectTool, BadFlagsAreRejected) {
   const Result k = RunTool({"--input", path, "--k", "0"});
   EXPECT_EQ(k.exit_code, 2);
   EXPECT_NE(k.err.find("(--k): k: 0 must be"), std::string::npos) << k.err;
-  const Result cutoff = RunTool({"--input", path, "--cutoff-hz", "300"});
+  const Result cutoff = RunTool({"--input", path, "--cutoff-hz", "600"});  // 1 kHz grid
   EXPECT_EQ(cutoff.exit_code, 2);
   EXPECT_NE(cutoff.err.find("Nyquist"), std::string::npos) << cutoff.err;
   const Result nan = RunTool({"--input", path, "--baseline-s", "nan"});
@@ -248,10 +261,127 @@ TEST(DetectTool, BadFlagsAreRejected) {
   std::string usage;
   for (const auto& line : help.out) usage += line + "\n";
   for (const char* flag : {"--input", "--output", "--json", "--k", "--consecutive", "--baseline-s",
-                           "--robust", "--cutoff-hz", "--rate"}) {
+                           "--robust", "--cutoff-hz", "--rate", "--config", "--paper-rule",
+                           "--max-gap-s", "--no-compensate-motion"}) {
     EXPECT_NE(usage.find(flag), std::string::npos) << flag;
   }
+  EXPECT_NE(usage.find("0: 1 / the median t_s interval"), std::string::npos) << usage;
+  EXPECT_NE(usage.find("(default: 500)"), std::string::npos) << "the grid rate's default";
+  const Result both = RunTool({"--input", path, "--compensate-motion", "--no-compensate-motion"});
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_NE(both.err.find("exclude each other"), std::string::npos) << both.err;
   std::remove(path.c_str());
+}
+
+TEST(DetectTool, TheRigsConfigFileGivesTheDefaults) {
+  // One source of defaults: the service's shipped file names nothing the library does not
+  // already default to, so replaying with it is replaying without it.
+  const std::string rig = std::string(TENTACLE_SOURCE_DIR) + "/deploy/sim-rig/detection.txtpb";
+  const std::string path = TempPath("rig.csv");
+  WriteFile(path, ContactCsv(true, false));
+  const Result defaults = RunTool({"--input", path, "--json"});
+  const Result with_file = RunTool({"--input", path, "--json", "--config", rig});
+  ASSERT_EQ(defaults.exit_code, 0) << defaults.err;
+  ASSERT_EQ(with_file.exit_code, 0) << with_file.err;
+  EXPECT_EQ(with_file.out, defaults.out);
+  std::string text;
+  for (const auto& line : with_file.out) text += line + "\n";
+  const auto json = nlohmann::json::parse(text);
+  ASSERT_EQ(json.size(), 1u);
+  EXPECT_GT(json[0]["t_s"].get<double>(), kContactS);
+  EXPECT_LT(json[0]["t_s"].get<double>(), kContactS + kPaperDelayS);
+  std::remove(path.c_str());
+}
+
+TEST(DetectTool, ConfigFileSetsTheDetectorAndFlagsOverrideIt) {
+  const std::string bump = TempPath("config_bump.csv");
+  WriteFile(bump, ContactCsv(true, true));
+  const std::string paper = TempPath("paper.txtpb");
+  WriteFile(paper,
+            "# the paper's rule at 500 Hz, as a lab's detection.txtpb would say it\n"
+            "motor_ids: 1\n"
+            "detector { sample_rate_hz: 500 cutoff_hz: 15 settle_s: 0.2 baseline_s: 0.5 k: 4 "
+            "motion_compensation: false }\n");
+  // The file's plain rule misses on the bump, exactly as --paper-rule --rate 500 does ...
+  const Result from_file = RunTool({"--input", bump, "--config", paper});
+  ASSERT_EQ(from_file.exit_code, 0) << from_file.err;
+  EXPECT_EQ(from_file.out.size(), 1u) << "header only";
+  // ... a flag on top of the file changes it (--robust finds the contact) ...
+  const Result robust = RunTool({"--input", bump, "--config", paper, "--robust"});
+  ASSERT_EQ(robust.exit_code, 0) << robust.err;
+  ASSERT_EQ(robust.out.size(), 2u) << robust.err;
+  // ... and a flag beats the file's own value (k: 4 in the file, 1000 on the line).
+  const Result strict = RunTool({"--input", bump, "--config", paper, "--robust", "--k", "1000"});
+  ASSERT_EQ(strict.exit_code, 0) << strict.err;
+  EXPECT_EQ(strict.out.size(), 1u);
+  const Result preset = RunTool(With({"--input", bump, "--robust"}, kPaper500));
+  EXPECT_EQ(preset.out, robust.out) << "the file and the preset are the same rule";
+
+  // A bad file is a settings error naming the file and the field.
+  const std::string bad = TempPath("bad.txtpb");
+  WriteFile(bad, "detector { cutoff_hz: -3 }\n");
+  const Result invalid = RunTool({"--input", bump, "--config", bad});
+  EXPECT_EQ(invalid.exit_code, 2);
+  EXPECT_NE(invalid.err.find(bad + ": detector.cutoff_hz: -3"), std::string::npos) << invalid.err;
+  WriteFile(bad, "detector { bogus: 1 }\n");
+  const Result unknown = RunTool({"--input", bump, "--config", bad});
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find(bad), std::string::npos) << unknown.err;
+  EXPECT_NE(unknown.err.find("bogus"), std::string::npos) << unknown.err;
+  const Result missing = RunTool({"--input", bump, "--config", TempPath("none.txtpb")});
+  EXPECT_EQ(missing.exit_code, 2);
+  for (const std::string& file : {bump, paper, bad}) std::remove(file.c_str());
+}
+
+TEST(DetectTool, RowsArePlacedByTheirTimes) {
+  // Gaps of 10-30 ms in the log, in both rules' baselines and at the start of the contact's rise:
+  // handled by time, with a warning that says so, and the contact found where the gapless log
+  // has it.
+  auto skip = [](double t_s) {
+    return (t_s > 1.30 && t_s < 1.32) || (t_s > 1.61 && t_s < 1.64) || (t_s > 2.002 && t_s < 2.012);
+  };
+  const std::string gappy = TempPath("gappy.csv");
+  const std::string clean = TempPath("gapless.csv");
+  WriteFile(gappy, ContactCsv(true, false, 0.0, skip));
+  WriteFile(clean, ContactCsv(true, false));
+  for (const auto& rule : {std::vector<std::string>{}, kPaper500}) {
+    const Result with_gaps = RunTool(With({"--input", gappy, "--log-level", "info"}, rule));
+    const Result without = RunTool(With({"--input", clean}, rule));
+    ASSERT_EQ(with_gaps.exit_code, 0) << with_gaps.err;
+    ASSERT_EQ(with_gaps.out.size(), 2u) << with_gaps.err;
+    ASSERT_EQ(without.out.size(), 2u) << without.err;
+    EXPECT_NE(with_gaps.err.find("handled by time"), std::string::npos) << with_gaps.err;
+    const double t_gaps = std::stod(SplitCsv(with_gaps.out[1])[0]);
+    const double t_clean = std::stod(SplitCsv(without.out[1])[0]);
+    // Within two 2 ms samples: the gap in the rise lies within the low-pass's memory of the
+    // detection (irregular_sampling_test.cc measures the same).
+    EXPECT_NEAR(t_gaps, t_clean, 0.004 + 1e-6) << (rule.empty() ? "defaults" : "paper rule");
+    std::printf("%s: detection %.3f s with gaps, %.3f s without\n",
+                rule.empty() ? "defaults" : "paper rule", t_gaps, t_clean);
+    // The library on the same file agrees to the row.
+    tentacle::detection::ContactDetectorConfig config;
+    if (!rule.empty()) {
+      config = tentacle::detection::PaperRule();
+      config.sample_rate_hz = 500.0;
+    }
+    const auto expected =
+        tentacle::detection::DetectInLog(tentacle::detection::ReadMotorLogCsv(gappy), config);
+    ASSERT_EQ(expected.size(), 1u);
+    EXPECT_NEAR(t_gaps, expected[0].t_s, 1e-6);
+  }
+  // --rate 0 takes the grid rate from the median interval (500 Hz here) even when --rate was
+  // given before it; without --rate the grid is the default (the rig's 500 Hz).
+  const Result derived =
+      RunTool({"--input", gappy, "--rate", "250", "--rate", "0", "--log-level", "info"});
+  ASSERT_EQ(derived.exit_code, 0) << derived.err;
+  EXPECT_NE(derived.err.find("on a 500.000 Hz grid"), std::string::npos) << derived.err;
+  const Result explicit_rate = RunTool({"--input", gappy, "--rate", "1000", "--log-level", "info"});
+  EXPECT_NE(explicit_rate.err.find("on a 1000.000 Hz grid"), std::string::npos)
+      << explicit_rate.err;
+  const Result nominal = RunTool({"--input", gappy, "--log-level", "info"});
+  EXPECT_NE(nominal.err.find("on a 500.000 Hz grid"), std::string::npos) << nominal.err;
+  std::remove(gappy.c_str());
+  std::remove(clean.c_str());
 }
 
 }  // namespace

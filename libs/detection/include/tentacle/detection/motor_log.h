@@ -51,7 +51,8 @@ MotorLog ParseMotorLogCsv(std::istream& in, const std::string& source);
 /// Opens and parses `path` ("-" reads standard input); a missing file is an error naming it.
 MotorLog ReadMotorLogCsv(const std::string& path);
 
-/// Spacing of the samples, from the median interval (robust to an occasional gap).
+/// Spacing of the samples, from the median interval (robust to an occasional gap): for a report
+/// on the log's regularity, or for a grid rate the user asked to derive (tentacle-detect --rate 0).
 struct SampleTiming {
   double rate_hz = 0.0;  ///< 1 / median interval
   double median_dt_s = 0.0;
@@ -67,10 +68,11 @@ struct LogRunSummary {
   std::int64_t motions = 0;
   std::int64_t armed_motions = 0;  ///< motions that lasted past settling and baseline
   std::int64_t invalid_samples = 0;
+  std::int64_t gaps = 0;  ///< intervals over max_gap_s (and steps back) that restarted the detector
 };
 
-/// Runs a fresh detector over the log, in order. Without a velocity column the whole log is one
-/// motion in the positive direction. `summary` (optional) receives the counts.
+/// Runs a fresh detector over the log, in order, each row at its t_s. Without a velocity column
+/// the whole log is one motion in the positive direction. `summary` (optional) receives the counts.
 std::vector<Detection> DetectInLog(const MotorLog& log, const ContactDetectorConfig& config,
                                    LogRunSummary* summary = nullptr);
 
