@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   app.flags().AddDouble("velocity", "commanded tentacle velocity, rad/s (> 0 coils)",
                         &velocity_rad_s);
   app.flags().AddDouble("rate", "commands per second, Hz", &rate_hz);
+  app.UseRealtime(65, /*has_loop=*/true);  // as the service it stands in for
   if (auto code = app.Parse(argc, argv)) return *code;
   if (!(rate_hz > 0 && rate_hz <= 10000)) {
     spdlog::error("--rate {} is outside (0, 10000]", rate_hz);
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
     spdlog::info("commanding {} rad/s at {} Hz as '{}'", velocity_rad_s, rate_hz, node.name());
     const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate_hz));
     auto next = std::chrono::steady_clock::now();
+    app.EnterLoopRealtime("command loop");
     while (!app.StopRequested()) {
       writer->Write(command);
       next += period;

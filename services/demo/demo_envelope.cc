@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   app.flags().AddDouble("start-s", "seconds of rest before the step", &start_s);
   app.flags().AddDouble("rate", "samples per second, Hz", &rate_hz);
   app.flags().AddInt("channels", "channels; the step is on channel 0", &channels);
+  app.UseRealtime(70, /*has_loop=*/true);  // as the service it stands in for
   if (auto code = app.Parse(argc, argv)) return *code;
   if (channels < 1 || channels > 16 || !(rate_hz > 0 && rate_hz <= 10000)) {
     spdlog::error("--channels must be 1..16 and --rate in (0, 10000]");
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
     const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate_hz));
     const auto start = std::chrono::steady_clock::now();
     auto next = start;
+    app.EnterLoopRealtime("envelope loop");
     while (!app.StopRequested()) {
       const double t = std::chrono::duration<double>(next - start).count();
       for (int c = 0; c < channels; ++c) {

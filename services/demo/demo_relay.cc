@@ -13,6 +13,7 @@
 int main(int argc, char** argv) {
   tentacle::app::App app("tentacle-demo-relay",
                          "Turns tentacle/emg/raw into tentacle/control/activation.");
+  app.UseRealtime(65, /*has_loop=*/false);  // as the service it stands in for
   if (auto code = app.Parse(argc, argv)) return *code;
   try {
     tentacle::transport::Node node(app.NodeOptions());

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   app.flags().AddInt("seed", "seed of the synthetic signal", &seed);
   app.flags().AddDouble("duration", "stop after this many seconds (0: run until stopped)",
                         &duration_s);
+  app.UseRealtime(70, /*has_loop=*/true);  // as the service it stands in for
   if (auto code = app.Parse(argc, argv)) return *code;
   if (rate_hz <= 0 || rate_hz > 20000) {
     spdlog::error("--rate {} is outside (0, 20000] Hz", rate_hz);
@@ -51,6 +52,7 @@ int main(int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     auto next = start;
     std::uint32_t board_sequence = 0;
+    app.EnterLoopRealtime("publisher");
     while (!app.StopRequested()) {
       const double t = std::chrono::duration<double>(next - start).count();
       if (duration_s > 0 && t >= duration_s) break;

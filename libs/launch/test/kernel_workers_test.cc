@@ -26,8 +26,13 @@ std::vector<int> UnboundWorkers() {
 }
 
 TEST(KernelWorkerBoost, RaisesUnboundWorkersAndPutsThemBack) {
-  const std::vector<int> before = UnboundWorkers();
-  if (before.empty()) GTEST_SKIP() << "no unbound kernel workers visible in /proc";
+  std::vector<int> before;
+  for (int tid : UnboundWorkers()) {
+    if (sched_getscheduler(tid) == SCHED_OTHER) before.push_back(tid);
+  }
+  // Workers already under SCHED_FIFO (a rig left them so when its launcher was killed) are not
+  // the boost's to change or to put back.
+  if (before.empty()) GTEST_SKIP() << "no unbound kernel worker under the default scheduler";
   std::vector<int> raised;
   {
     KernelWorkerBoost boost(1, "/proc", 50);
