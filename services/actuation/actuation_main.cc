@@ -318,21 +318,28 @@ class ActuationService {
 
   // The first bus write carrying a command: EMG sample (its frame read by sensing) -> goal on
   // the bus.
-  // Returns when this goal (of this command, or this stop) first reached the bus: the motor
-  // state reports that time, so the session measures the same interval as the metric, and a
-  // stop is timed from the write that first carried the zero.
-  std::int64_t RecordLatency(const Gated& g, std::int64_t write_time) {
-    if (g.command_count != last_written_command_ ||
-        g.out.servo_goal_rad_s != last_written_goal_ || g.out.reason != last_written_reason_) {
-      last_written_command_ = g.command_count;
-      last_written_goal_ = g.out.servo_goal_rad_s;
-      last_written_reason_ = g.out.reason;
-      first_write_time_ns_ = write_time;
-      if (g.out.reason == StopReason::kNone) {
-        bus_metric_.Record(static_cast<double>(write_time - g.command.origin_time_ns) / 1e3);
-      }
+  // Notes when this goal (of this command, or this stop) first reached the bus. Fresh commands
+  // go out between the 500 Hz cycles, so one motor-state sample may follow two of them; it
+  // reports the first (its write time and its command's origin, the EMG sample), so a motion's
+  // first goal is never hidden behind the next one (the session's response trials) and the
+  // session measures the same interval as the metric.
+  void RecordLatency(const Gated& g, std::int64_t write_time) {
+    if (g.command_count == last_written_command_ && g.out.servo_goal_rad_s == last_written_goal_ &&
+        g.out.reason == last_written_reason_) {
+      return;
     }
-    return first_write_time_ns_;
+    last_written_command_ = g.command_count;
+    last_written_goal_ = g.out.servo_goal_rad_s;
+    last_written_reason_ = g.out.reason;
+    const bool moving = g.out.reason == StopReason::kNone;
+    if (moving) {
+      bus_metric_.Record(static_cast<double>(write_time - g.command.origin_time_ns) / 1e3);
+    }
+    if (!report_pending_) {
+      report_pending_ = true;
+      report_write_time_ns_ = write_time;
+      report_origin_ns_ = moving ? g.command.origin_time_ns : 0;
+    }
   }
 
   void WriteFreshGoal() {
@@ -392,7 +399,8 @@ class ActuationService {
       rest_known_ = true;
     }
     rotation_deg_ = (states[0].position_rad - rest_rad_[0]) * config_.coil_servo_sign() * kRadToDeg;
-    const std::int64_t first_write_time = RecordLatency(g, write_time);
+    RecordLatency(g, write_time);
+    report_pending_ = false;  // this sample reports it
     if (!healthy) {
       std::string detail;
       for (const auto& s : states) {
@@ -404,7 +412,7 @@ class ActuationService {
       return;
     }
     SlowRead(states);
-    const std::int64_t origin = out.reason == StopReason::kNone ? g.command.origin_time_ns : 0;
+    const std::int64_t origin = report_origin_ns_;
     for (std::size_t i = 0; i < 2; ++i) {
       msg::MotorState& m = samples_[i];
       m.motor_id(states[i].id);
@@ -415,7 +423,7 @@ class ActuationService {
       m.goal_velocity_rad_s(static_cast<float>(out.servo_goal_rad_s[i]));
       m.current_ma(static_cast<float>(states[i].current_ma));
       m.bus_time_ns(bus_time);
-      m.goal_write_time_ns(first_write_time);
+      m.goal_write_time_ns(report_write_time_ns_);
       // Each servo turns by its sign times the coiling: both report the same rotation.
       const int sign = i == 0 ? config_.coil_servo_sign() : config_.release_servo_sign();
       m.rotation_deg(static_cast<float>((states[i].position_rad - rest_rad_[i]) * sign * kRadToDeg));
@@ -510,7 +518,10 @@ class ActuationService {
   std::uint64_t last_written_command_ = 0;
   std::array<double, 2> last_written_goal_{0.0, 0.0};
   StopReason last_written_reason_ = StopReason::kNoCommand;
-  std::int64_t first_write_time_ns_ = 0;  // of that command's goal
+  // The first goal written since the last motor-state sample, which the next sample reports.
+  bool report_pending_ = false;
+  std::int64_t report_write_time_ns_ = 0;
+  std::int64_t report_origin_ns_ = 0;
   std::optional<dxl::Bus> bus_;
   std::optional<dxl::Xm430Pair> pair_;
   msg::ActuatorLifecycle state_ = msg::ACTUATOR_UNCONFIGURED;
