@@ -132,15 +132,17 @@ class ActuationService {
         if (state_ == msg::ACTUATOR_FAULT) continue;  // the bus is closed: reconfigure first
       }
       const auto cycle_start = std::chrono::steady_clock::now();
-      if (cycle_start < next) {
-        WriteFreshGoal();  // woken by a command before the slot
+      if (cycle_start < next - period / 4) {
+        WriteFreshGoal();  // woken by a command well before the slot
       } else {
         // Late: the slot came more than half a period ago (the machine held this thread).
         if (cycle_start > next + period / 2) {
           ++overruns;
           ++window_overruns;
         }
-        next = cycle_start > next + period ? cycle_start + period : next + period;
+        // A command in the last quarter before the slot starts the cycle early, so the cycles
+        // fall on commands (which they write first) and the command after finds the bus free.
+        next = cycle_start + period;
         Cycle();
         const auto now = std::chrono::steady_clock::now();
         cycle_metric_.Record(std::chrono::duration<double, std::micro>(now - cycle_start).count());
@@ -319,10 +321,11 @@ class ActuationService {
   // The first bus write carrying a command: EMG sample (its frame read by sensing) -> goal on
   // the bus.
   // Notes when this goal (of this command, or this stop) first reached the bus. Fresh commands
-  // go out between the 500 Hz cycles, so one motor-state sample may follow two of them; it
-  // reports the first (its write time and its command's origin, the EMG sample), so a motion's
-  // first goal is never hidden behind the next one (the session's response trials) and the
-  // session measures the same interval as the metric.
+  // go out between the 500 Hz cycles, so one motor-state sample may follow several; it reports
+  // the first of those of its own kind, moving or stopped (the write time and the command's
+  // origin, the EMG sample): a motion's first goal is then never hidden behind the next one, nor
+  // behind the zero command before it (the session's response trials), and the session
+  // measures the same interval as the metric.
   void RecordLatency(const Gated& g, std::int64_t write_time) {
     if (g.command_count == last_written_command_ && g.out.servo_goal_rad_s == last_written_goal_ &&
         g.out.reason == last_written_reason_) {
@@ -335,10 +338,11 @@ class ActuationService {
     if (moving) {
       bus_metric_.Record(static_cast<double>(write_time - g.command.origin_time_ns) / 1e3);
     }
-    if (!report_pending_) {
-      report_pending_ = true;
-      report_write_time_ns_ = write_time;
-      report_origin_ns_ = moving ? g.command.origin_time_ns : 0;
+    Report& report = reports_[moving ? 1 : 0];
+    if (!report.pending) {
+      report.pending = true;
+      report.write_time_ns = write_time;
+      report.origin_ns = moving ? g.command.origin_time_ns : 0;
     }
   }
 
@@ -400,7 +404,8 @@ class ActuationService {
     }
     rotation_deg_ = (states[0].position_rad - rest_rad_[0]) * config_.coil_servo_sign() * kRadToDeg;
     RecordLatency(g, write_time);
-    report_pending_ = false;  // this sample reports it
+    const Report report = reports_[out.reason == StopReason::kNone ? 1 : 0];
+    for (Report& r : reports_) r.pending = false;  // this sample reports the window
     if (!healthy) {
       std::string detail;
       for (const auto& s : states) {
@@ -412,7 +417,7 @@ class ActuationService {
       return;
     }
     SlowRead(states);
-    const std::int64_t origin = report_origin_ns_;
+    const std::int64_t origin = report.origin_ns;
     for (std::size_t i = 0; i < 2; ++i) {
       msg::MotorState& m = samples_[i];
       m.motor_id(states[i].id);
@@ -423,7 +428,7 @@ class ActuationService {
       m.goal_velocity_rad_s(static_cast<float>(out.servo_goal_rad_s[i]));
       m.current_ma(static_cast<float>(states[i].current_ma));
       m.bus_time_ns(bus_time);
-      m.goal_write_time_ns(report_write_time_ns_);
+      m.goal_write_time_ns(report.write_time_ns);
       // Each servo turns by its sign times the coiling: both report the same rotation.
       const int sign = i == 0 ? config_.coil_servo_sign() : config_.release_servo_sign();
       m.rotation_deg(static_cast<float>((states[i].position_rad - rest_rad_[i]) * sign * kRadToDeg));
@@ -518,10 +523,14 @@ class ActuationService {
   std::uint64_t last_written_command_ = 0;
   std::array<double, 2> last_written_goal_{0.0, 0.0};
   StopReason last_written_reason_ = StopReason::kNoCommand;
-  // The first goal written since the last motor-state sample, which the next sample reports.
-  bool report_pending_ = false;
-  std::int64_t report_write_time_ns_ = 0;
-  std::int64_t report_origin_ns_ = 0;
+  // The first stop [0] and the first moving goal [1] written since the last motor-state sample;
+  // the next sample reports the one of its kind.
+  struct Report {
+    bool pending = false;
+    std::int64_t write_time_ns = 0;
+    std::int64_t origin_ns = 0;
+  };
+  std::array<Report, 2> reports_{};
   std::optional<dxl::Bus> bus_;
   std::optional<dxl::Xm430Pair> pair_;
   msg::ActuatorLifecycle state_ = msg::ACTUATOR_UNCONFIGURED;

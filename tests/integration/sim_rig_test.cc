@@ -96,9 +96,8 @@ nlohmann::json RunSteadyRig(const std::string& scenario, const std::string& doma
   return s;
 }
 
-TEST(SimRig, GraspOfThePapersCylinder) {
-  nlohmann::json s = RunSteadyRig("sim_rig_grasp.txtpb", "64", "grasp");
-  ASSERT_FALSE(s.empty());
+// What a grasp of the paper's cylinder must show, idle or loaded.
+void ExpectGrasp(const nlohmann::json& s) {
   EXPECT_EQ(s["calibration"], "accepted");
   EXPECT_EQ(s["contact_detected"], true);
   ASSERT_TRUE(s["contact_detection_delay_ms"].is_number());
@@ -113,7 +112,8 @@ TEST(SimRig, GraspOfThePapersCylinder) {
   // Motion starts on threshold crossings only: one coil, one uncoil.
   EXPECT_EQ(s["response_latency_ms"]["trials"], 2);
   EXPECT_LT(s["response_latency_ms"]["max"].get<double>(), 20.0);
-  EXPECT_LT(s["emg_to_bus_latency_ms"]["p99"].get<double>(), 10.0);
+  // The idle target is 1 ms (deploy/bench-latency.sh), the loaded one 2 ms (bench-load.sh).
+  EXPECT_LE(s["emg_to_bus_latency_ms"]["p99"].get<double>(), 2.0);
   // Steady state (after calibration): every stream met its deadline, nothing was lost.
   EXPECT_EQ(s["deadline_misses_steady_state"], 0)
       << s["misses_by_endpoint"].dump() << "; the machine stalled up to "
@@ -121,22 +121,16 @@ TEST(SimRig, GraspOfThePapersCylinder) {
   EXPECT_EQ(s["samples_lost"], 0) << s["misses_by_endpoint"].dump();
 }
 
+TEST(SimRig, GraspOfThePapersCylinder) {
+  nlohmann::json s = RunSteadyRig("sim_rig_grasp.txtpb", "64", "grasp");
+  ASSERT_FALSE(s.empty());
+  ExpectGrasp(s);
+}
+
 TEST(SimRig, GraspHoldsWithABusyProcessBeside) {
   nlohmann::json s = RunSteadyRig("sim_rig_grasp.txtpb", "74", "grasp_loaded", 1);
   ASSERT_FALSE(s.empty());
-  EXPECT_EQ(s["calibration"], "accepted");
-  EXPECT_EQ(s["contact_detected"], true);
-  ASSERT_TRUE(s["contact_detection_delay_ms"].is_number());
-  EXPECT_GE(s["contact_detection_delay_ms"].get<double>(), 0.0);
-  EXPECT_LE(s["contact_detection_delay_ms"].get<double>(), 100.0);
-  EXPECT_EQ(s["false_contacts"], 0);
-  EXPECT_EQ(s["zones_visited"], nlohmann::json({0, 1, 2, 3}));
-  EXPECT_LE(s["max_rotation_deg"].get<double>(), 612.0);
-  EXPECT_LE(s["emg_to_bus_latency_ms"]["p99"].get<double>(), 2.0);
-  EXPECT_EQ(s["deadline_misses_steady_state"], 0)
-      << s["misses_by_endpoint"].dump() << "; the machine stalled up to "
-      << s["machine_stall_max_ms"] << " ms";
-  EXPECT_EQ(s["samples_lost"], 0) << s["misses_by_endpoint"].dump();
+  ExpectGrasp(s);
 }
 
 TEST(SimRig, NoisyFreeCoilReportsNoContact) {

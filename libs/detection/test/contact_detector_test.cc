@@ -473,32 +473,13 @@ TEST(ContactDetector, SpeedingUpIsNotAContact) {
 }
 
 // A user whose speed wanders (two slow sines around 3 rad/s, as an unsteady contraction gives):
-// the current follows the speed through friction and the speed's change through inertia.
+// the current follows the speed through friction and the speed's change through inertia, with
+// synthetic_current.h's gains.
 constexpr double kFrictionMaPerRadS = 30.0;
 constexpr double kInertiaMaPerRadS2 = 4.0;
 
 Scenario WanderingUserScenario(std::uint32_t seed, bool contact) {
-  Scenario s;
-  s.seed = seed;
-  s.duration_s = 4.0;
-  const double phase = 0.7 * seed;
-  auto velocity = [phase](double t) {
-    if (t < kStartS) return 0.0;
-    return 3.0 + 1.5 * std::sin(2.0 * M_PI * 0.8 * t + phase) +
-           0.8 * std::sin(2.0 * M_PI * 2.1 * t + 2.0 * phase);
-  };
-  auto acceleration = [phase](double t) {
-    if (t < kStartS) return 0.0;
-    return 1.5 * 2.0 * M_PI * 0.8 * std::cos(2.0 * M_PI * 0.8 * t + phase) +
-           0.8 * 2.0 * M_PI * 2.1 * std::cos(2.0 * M_PI * 2.1 * t + 2.0 * phase);
-  };
-  s.velocity_rad_s = velocity;
-  s.current_ma = [=](double t) {
-    return MotionCurrentMa(t, kStartS) + kFrictionMaPerRadS * velocity(t) +
-           kInertiaMaPerRadS2 * acceleration(t) +
-           (contact ? ContactRiseMa(t, kContactS, 1000.0) : 0.0);
-  };
-  return s;
+  return synthetic::WanderingUser(seed, contact, kStartS, kContactS, 4.0, 500.0);
 }
 
 TEST(ContactDetector, MotionCompensationTakesTheUsersSpeedOutOfTheSlope) {

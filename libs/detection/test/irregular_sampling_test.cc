@@ -137,27 +137,7 @@ Scenario SteadyMotion(std::uint32_t seed, bool contact) {
 // A user whose speed wanders around 3 rad/s; the current follows it through friction and
 // inertia (the rig's case, for motion compensation).
 Scenario WanderingUser(std::uint32_t seed, bool contact) {
-  Scenario s;
-  s.seed = seed;
-  s.rate_hz = kRateHz;
-  s.duration_s = kDurationS;
-  const double phase = 0.7 * seed;
-  auto velocity = [phase](double t) {
-    if (t < kStartS) return 0.0;
-    return 3.0 + 1.5 * std::sin(2.0 * M_PI * 0.8 * t + phase) +
-           0.8 * std::sin(2.0 * M_PI * 2.1 * t + 2.0 * phase);
-  };
-  auto acceleration = [phase](double t) {
-    if (t < kStartS) return 0.0;
-    return 1.5 * 2.0 * M_PI * 0.8 * std::cos(2.0 * M_PI * 0.8 * t + phase) +
-           0.8 * 2.0 * M_PI * 2.1 * std::cos(2.0 * M_PI * 2.1 * t + 2.0 * phase);
-  };
-  s.velocity_rad_s = velocity;
-  s.current_ma = [=](double t) {
-    return MotionCurrentMa(t, kStartS) + 30.0 * velocity(t) + 4.0 * acceleration(t) +
-           (contact ? ContactRiseMa(t, kContactS, 1000.0) : 0.0);
-  };
-  return s;
+  return synthetic::WanderingUser(seed, contact, kStartS, kContactS, kDurationS, kRateHz);
 }
 
 // `config` on a kRateHz grid.

@@ -74,4 +74,33 @@ inline double Window(double t_s, double start_s, double stop_s, double velocity_
   return t_s >= start_s && t_s < stop_s ? velocity_rad_s : 0.0;
 }
 
+/// A user whose speed wanders with the EMG (two sines, phase from `seed`) from `start_s`, the
+/// current following it through friction (30 mA per rad/s) and inertia (4 mA per rad/s^2), and
+/// optionally a contact at `contact_s` rising at 1 A/s: the case motion compensation is for.
+inline Scenario WanderingUser(std::uint32_t seed, bool contact, double start_s, double contact_s,
+                              double duration_s, double rate_hz) {
+  constexpr double kPi = 3.14159265358979323846;
+  Scenario s;
+  s.seed = seed;
+  s.rate_hz = rate_hz;
+  s.duration_s = duration_s;
+  const double phase = 0.7 * seed;
+  auto velocity = [=](double t) {
+    if (t < start_s) return 0.0;
+    return 3.0 + 1.5 * std::sin(2.0 * kPi * 0.8 * t + phase) +
+           0.8 * std::sin(2.0 * kPi * 2.1 * t + 2.0 * phase);
+  };
+  auto acceleration = [=](double t) {
+    if (t < start_s) return 0.0;
+    return 1.5 * 2.0 * kPi * 0.8 * std::cos(2.0 * kPi * 0.8 * t + phase) +
+           0.8 * 2.0 * kPi * 2.1 * std::cos(2.0 * kPi * 2.1 * t + 2.0 * phase);
+  };
+  s.velocity_rad_s = velocity;
+  s.current_ma = [=](double t) {
+    return MotionCurrentMa(t, start_s) + 30.0 * velocity(t) + 4.0 * acceleration(t) +
+           (contact ? ContactRiseMa(t, contact_s, 1000.0) : 0.0);
+  };
+  return s;
+}
+
 }  // namespace tentacle::detection::synthetic

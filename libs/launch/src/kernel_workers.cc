@@ -63,8 +63,17 @@ void KernelWorkerBoost::Scan() {
     if (!std::getline(comm, name)) continue;
     seen_.insert(tid);
     if (name.rfind("kworker/u", 0) != 0) continue;
-    if (sched_getscheduler(tid) != SCHED_OTHER) continue;  // raised already, or by someone else
+    const int policy = sched_getscheduler(tid);
     sched_param param{};
+    if (policy == SCHED_FIFO && sched_getparam(tid, &param) == 0 &&
+        param.sched_priority == priority_) {
+      // At exactly our priority: left so by a boost that could not put it back (a launcher
+      // killed with SIGKILL), or by one running beside us: ours to put back at the end too.
+      std::lock_guard<std::mutex> lock(mutex_);
+      changed_.emplace(tid, name);
+      continue;
+    }
+    if (policy != SCHED_OTHER) continue;  // someone else's choice
     param.sched_priority = priority_;
     std::lock_guard<std::mutex> lock(mutex_);
     if (sched_setscheduler(tid, SCHED_FIFO, &param) == 0) {

@@ -56,7 +56,10 @@ class Simulator {
     dir_ = ::testing::TempDir() + "/simdxl-" + name + "-" + std::to_string(::getpid());
     link_ = dir_ + "/dxl";
     stderr_path_ = dir_ + ".stderr.txt";
-    std::vector<std::string> args = {"--link", link_, "--baud", std::to_string(baud)};
+    // The test drives it from an ordinary thread, so the simulator runs under the default
+    // scheduler too (on a rig both run in real time, docs/realtime.md).
+    std::vector<std::string> args = {"--link", link_, "--baud", std::to_string(baud),
+                                     "--rt-priority", "0"};
     args.insert(args.end(), extra.begin(), extra.end());
     process_ = std::make_unique<ChildProcess>(BinPath("tentacle-sim-dynamixel"), args,
                                               std::vector<std::string>{}, stderr_path_);

@@ -5,7 +5,8 @@
 // processes on two cores, measured waits of 6-10 ms there made servo replies miss their 5 ms
 // timeout although every Tentacle thread ran under SCHED_FIFO. The boost puts those threads at
 // a low SCHED_FIFO priority (below every Tentacle thread), watches for new ones the kernel
-// starts, and puts every thread it changed back under the default scheduler when it ends.
+// starts, and puts every thread it changed back under the default scheduler when it ends —
+// also those it finds at its own priority, which a launcher killed with SIGKILL left raised.
 #pragma once
 
 #include <atomic>
