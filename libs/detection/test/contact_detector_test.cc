@@ -43,15 +43,7 @@ ContactDetectorConfig Paper500() {
   return config;
 }
 
-std::vector<Detection> Detect(const ContactDetectorConfig& config,
-                              const std::vector<Sample>& samples) {
-  ContactDetector detector(config);
-  std::vector<Detection> detections;
-  for (const Sample& s : samples) {
-    if (auto d = detector.Update(s.t_s, s.current_ma, s.velocity_rad_s)) detections.push_back(*d);
-  }
-  return detections;
-}
+using synthetic::Detect;
 
 // One motion from kStartS, contact at kContactS rising at `rate_ma_s`.
 Scenario ContactScenario(double rate_ma_s, std::uint32_t seed) {

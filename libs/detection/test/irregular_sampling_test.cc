@@ -111,15 +111,7 @@ std::vector<Sample> RenderAt(const Scenario& s, const Timing& times) {
   return samples;
 }
 
-std::vector<Detection> Detect(const ContactDetectorConfig& config,
-                              const std::vector<Sample>& samples) {
-  ContactDetector detector(config);
-  std::vector<Detection> detections;
-  for (const Sample& s : samples) {
-    if (auto d = detector.Update(s.t_s, s.current_ma, s.velocity_rad_s)) detections.push_back(*d);
-  }
-  return detections;
-}
+using synthetic::Detect;
 
 // Constant speed, contact at kContactS rising 1 A/s: the paper's case.
 Scenario SteadyMotion(std::uint32_t seed, bool contact) {

@@ -10,6 +10,8 @@
 #include <random>
 #include <vector>
 
+#include "tentacle/detection/contact_detector.h"
+
 namespace tentacle::detection::synthetic {
 
 /// The XM430 reports Present Current in steps of 2.69 mA.
@@ -101,6 +103,17 @@ inline Scenario WanderingUser(std::uint32_t seed, bool contact, double start_s, 
            (contact ? ContactRiseMa(t, contact_s, 1000.0) : 0.0);
   };
   return s;
+}
+
+/// Every detection a fresh detector with `config` reports over `samples`.
+inline std::vector<Detection> Detect(const ContactDetectorConfig& config,
+                                     const std::vector<Sample>& samples) {
+  ContactDetector detector(config);
+  std::vector<Detection> detections;
+  for (const Sample& s : samples) {
+    if (auto d = detector.Update(s.t_s, s.current_ma, s.velocity_rad_s)) detections.push_back(*d);
+  }
+  return detections;
 }
 
 }  // namespace tentacle::detection::synthetic
