@@ -347,10 +347,15 @@ class ActuationService {
   }
 
   void WriteFreshGoal() {
-    if (state_ != msg::ACTUATOR_ACTIVE) return;
     {
       std::lock_guard<std::mutex> lock(command_mutex_);
       if (command_count_ == cycled_command_) return;  // a wake-up without a new command
+      if (state_ != msg::ACTUATOR_ACTIVE) {
+        // Not powered: nothing to write, but the command is taken, or the wait for the next
+        // one would return at once and this real-time thread spin until the slot.
+        cycled_command_ = command_count_;
+        return;
+      }
     }
     const Gated g = Gate();
     const std::int64_t write_time = transport::RealtimeNs();
