@@ -9,9 +9,13 @@
 //               idle, docs/realtime.md): the same contact, no miss, no loss, EMG-to-bus p99 2 ms.
 //   all:        no deadline missed and no sample lost in steady state. A SCHED_FIFO thread of the
 //               test times its own 5 ms sleeps meanwhile: when the machine itself stalls for
-//               longer than the 20 ms deadline (a virtual machine whose host deschedules it
-//               stops every process at once), the misses are the machine's, and the run is made
-//               again, up to three times.
+//               half the 20 ms deadline or longer (a virtual machine whose host deschedules it
+//               stops every process at once; a kernel built without preemption holds even a
+//               SCHED_FIFO thread while it finishes a system call, docs/realtime.md), the misses
+//               are the machine's, and the run is made again, up to three times. Half, because
+//               a stall adds to what the rig does about it: a servo reply the stall delayed is
+//               waited for its 5 ms timeout, and the next cycle comes 2 ms later (a 16 ms stall
+//               made two 20 ms gaps in motor_state in one CI run).
 #include <gtest/gtest.h>
 #include <pthread.h>
 #include <sched.h>
@@ -79,16 +83,16 @@ nlohmann::json RunRig(const std::string& scenario, const std::string& domain,
 }
 
 // RunRig until a run has no steady-state deadline miss or the machine kept time through it (its
-// stalls stayed under the 20 ms deadline), at most three runs; the last one is returned.
+// stalls stayed under half the 20 ms deadline), at most three runs; the last one is returned.
 nlohmann::json RunSteadyRig(const std::string& scenario, const std::string& domain,
                             const std::string& name, int busy_processes = 0) {
-  constexpr double kDeadlineMs = 20.0;
+  constexpr double kMachineStallMs = 20.0 / 2;  // half the deadline of the 1 kHz streams
   nlohmann::json s;
   for (int run = 1; run <= 3; ++run) {
     s = RunRig(scenario, domain, name, busy_processes);
     if (s.empty() || s["deadline_misses_steady_state"] == 0) return s;
     const double stall_ms = s["machine_stall_max_ms"].get<double>();
-    if (stall_ms < kDeadlineMs) return s;  // the misses are the rig's own
+    if (stall_ms < kMachineStallMs) return s;  // the misses are the rig's own
     std::printf("run %d: %s deadline miss(es) in steady state, but the machine itself stalled "
                 "%.1f ms (the test's own timer thread was that late): run again\n",
                 run, s["deadline_misses_steady_state"].dump().c_str(), stall_ms);
