@@ -4,10 +4,15 @@
 # at normal priority, bounded by `timeout`), for each K, and prints one JSON line per K:
 #   {"hogs":K,"runs":N,"contacts_detected":…,"false_contacts":…,
 #    "contact_delay_ms":{"p50":…,"max":…},"emg_to_bus_ms":{"p50":…,"p99":…},
-#    "deadline_misses_steady_state":{"max":…},"samples_lost":{"max":…},"motors_stopped":…}
+#    "deadline_misses_steady_state":{"max":…},"samples_lost":{"max":…},"motors_stopped":…,
+#    "machine_stall_ms":{"max":…},"runs_with_misses":[{"run":…,"misses":…,"machine_stall_ms":…}]}
 # contacts_detected counts runs whose contact came within 100 ms; emg_to_bus_ms is the median of
 # the runs' p50 and the worst run's p99; motors_stopped counts the runs whose motor log never
-# went past the coiling stop (612 deg) and ended with a zero goal.
+# went past the coiling stop (612 deg) and ended with a zero goal. machine_stall_ms is how late,
+# at worst, a SCHED_FIFO 90 thread (tentacle-bench-wakeup, 5 ms period, above every thread of the
+# rig) woke during a run: a stall of the whole machine, which no priority inside it can avoid
+# (docs/realtime.md, "The kernel's preemption model"); runs_with_misses gives it for each run
+# that missed a deadline, so a miss of the rig can be told from a stall of the machine.
 #   bash deploy/bench-load.sh [--runs N] [--hogs "0 1 2"] [--out DIR]
 # Defaults: 10 runs, K = 0 (idle, for comparison in the same run), 1 and 2. Needs a build.
 set -euo pipefail
@@ -21,7 +26,7 @@ while [ $# -gt 0 ]; do
     --runs) runs=$2; shift 2 ;;
     --hogs) hog_counts=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
-    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
     *) echo "bench-load.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -49,9 +54,14 @@ for k in $hog_counts; do
     summary=$out/k$k-run$run.json
     rm -f "$summary"
     rm -rf "$out/k$k-run$run"
+    "$build_dir/bin/tentacle-bench-wakeup" --rate-hz 200 --duration-s 3600 --fifo-priority 90 \
+      > "$out/k$k-run$run.stall.json" 2> /dev/null &
+    witness=$!
     SEED=$run "$build_dir/bin/tentacle-launch" deploy/sim-rig/manifest.txtpb \
       --domain "${TENTACLE_DOMAIN:-72}" --summary-json "$summary" --run-dir "$out/k$k-run$run" \
       > "$out/k$k-run$run.log" 2>&1 || true
+    kill -INT "$witness" 2>/dev/null || true
+    wait "$witness" 2>/dev/null || true
     stop_hogs
   done
   python3 - "$k" "$runs" "$out" <<'EOF'
@@ -76,8 +86,14 @@ def stopped_safely(motor_csv):
 
 detected = false_contacts = stopped = 0
 delays, bus_p50, bus_p99 = [], [], []
-misses, lost = [], []
+misses, lost, stalls, with_misses = [], [], [], []
 for run in range(1, runs + 1):
+    stall = None
+    try:
+        stall = json.load(open(f"{out}/k{k}-run{run}.stall.json"))["max_us"] / 1000.0
+        stalls.append(stall)
+    except (OSError, ValueError, KeyError):
+        pass
     try:
         s = json.load(open(f"{out}/k{k}-run{run}.json"))
     except (OSError, ValueError):
@@ -91,6 +107,9 @@ for run in range(1, runs + 1):
         delays.append(d)
     false_contacts += int(s.get("false_contacts") or 0)
     misses.append(s.get("deadline_misses_steady_state"))
+    if s.get("deadline_misses_steady_state"):
+        with_misses.append({"run": run, "misses": s["deadline_misses_steady_state"],
+                            "machine_stall_ms": stall})
     lost.append(s.get("samples_lost"))
     b = s.get("emg_to_bus_latency_ms") or {}
     if b.get("samples"):
@@ -109,6 +128,8 @@ print(json.dumps({
     "deadline_misses_steady_state": {"max": worst(misses)},
     "samples_lost": {"max": worst(lost)},
     "motors_stopped": stopped,
+    "machine_stall_ms": {"max": max(stalls) if stalls else None},
+    "runs_with_misses": with_misses,
 }))
 EOF
 done
