@@ -3,7 +3,8 @@
 // synthetic sEMG from a scenario file (EmgSynth) or a replayed recording. On start it prints one
 // JSON line on stdout with the link and the CLOCK_REALTIME time of sample 0; sample `seq` was
 // acquired at start_time_ns + seq * 1e9 / sample_rate_hz. On stop it prints one more line with
-// what it sent and dropped. docs/acquisition-board.md.
+// what it sent and dropped. With --paced a scenario's phases end only at SIGUSR1 (a simulated
+// user who follows an operator's prompts, one signal per prompt). docs/acquisition-board.md.
 //
 // Exit codes: 0 stopped by SIGINT/SIGTERM, --duration or the end of a replay; 1 bad scenario or
 // recording, or the pty could not be made; 2 bad command line.
@@ -51,8 +52,10 @@ constexpr std::size_t kQueueBytes = 64 * 1024;
 constexpr double kEndDrainS = 2.0;
 
 volatile std::sig_atomic_t g_stop = 0;
+volatile std::sig_atomic_t g_advance = 0;  // SIGUSR1 under --paced: the next phase
 
 void OnSignal(int) { g_stop = 1; }
+void OnAdvance(int) { g_advance = 1; }
 
 std::int64_t NowNs(clockid_t clock) {
   timespec ts{};
@@ -64,8 +67,9 @@ void SleepUntil(std::int64_t deadline_ns) {
   timespec ts{};
   ts.tv_sec = static_cast<time_t>(deadline_ns / 1'000'000'000);
   ts.tv_nsec = static_cast<long>(deadline_ns % 1'000'000'000);
-  // EINTR (a signal) returns early; the loop checks g_stop.
-  clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+  // A stop signal returns early (the loop checks g_stop); SIGUSR1 (--paced) sleeps on.
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR && !g_stop) {
+  }
 }
 
 void PrintLine(const nlohmann::ordered_json& line) {
@@ -79,15 +83,29 @@ class Source {
   virtual ~Source() = default;
   /// The next sample of every channel; false at the end of a recording.
   virtual bool Next(std::uint16_t* counts, std::uint8_t& flags) = 0;
+  /// Under --paced: ends the current phase; returns the label of the one that starts.
+  virtual std::string AdvancePhase() { return {}; }
 };
 
 class SynthSource : public Source {
  public:
-  explicit SynthSource(const tentacle::board::SynthSettings& settings) : synth_(settings) {}
+  SynthSource(const tentacle::board::SynthSettings& settings, bool paced) : synth_(settings) {
+    synth_.set_operator_paced(paced);
+  }
   bool Next(std::uint16_t* counts, std::uint8_t& flags) override {
     flags = tentacle::board::kFlagSynthetic;
     if (synth_.Next(counts)) flags |= tentacle::board::kFlagClipped;
     return true;
+  }
+  std::string AdvancePhase() override {
+    synth_.AdvancePhase();
+    // Channel 0's next phase names the step (the others run their own lists).
+    std::size_t next = synth_.phase_index(0) + 1, seen = 0;
+    for (const auto& phase : synth_.settings().phases) {
+      if (phase.channel != 0) continue;
+      if (seen++ == next) return phase.label.empty() ? "(unnamed)" : phase.label;
+    }
+    return "rest (the last phase has ended)";
   }
 
  private:
@@ -168,6 +186,7 @@ struct Options {
   double rate_hz = 0.0;
   int channels = 0;
   bool loop = false;
+  bool paced = false;  // phases end at SIGUSR1, not on the clock
   double start_delay_s = 0.1;
   std::string start_at_ns;  // CLOCK_REALTIME of sample 0, shared with the other simulators
   double duration_s = 0.0;
@@ -181,6 +200,7 @@ std::string Check(const Options& o) {
   if (o.link.empty()) return "--link is required";
   if (o.scenario.empty() && o.replay.empty()) return "--scenario or --replay is required";
   if (o.loop && o.replay.empty()) return "--loop needs --replay";
+  if (o.paced && !o.replay.empty()) return "--paced needs --scenario (a replay has no phases)";
   if (o.rate_hz < 0.0) return "--rate must be > 0";
   if (o.channels < 0 || o.channels > tentacle::board::kMaxChannels) {
     return "--channels must be 1..16";
@@ -216,6 +236,10 @@ int main(int argc, char** argv) {
   flags.AddDouble("rate", "sample rate, Hz; 0: the scenario's or the recording's", &o.rate_hz);
   flags.AddInt("channels", "channel count, 1..16; 0: the scenario's (replay: 1)", &o.channels);
   flags.AddBool("loop", "replay the recording again and again", &o.loop);
+  flags.AddBool("paced",
+                "each phase of the scenario lasts until SIGUSR1 (kill -USR1 PID), holding its "
+                "end activation: a simulated user who follows the operator's prompts",
+                &o.paced);
   flags.AddDouble("start-delay", "seconds from the start line to sample 0", &o.start_delay_s);
   flags.AddString("start-at-ns",
                   "CLOCK_REALTIME ns of sample 0 (scenario time zero shared with the other "
@@ -263,7 +287,7 @@ int main(int argc, char** argv) {
       channels = settings.channel_count;
       adc_bits = settings.adc_bits;
       seed = settings.seed;
-      source = std::make_unique<SynthSource>(settings);
+      source = std::make_unique<SynthSource>(settings, o.paced);
       spdlog::info(
           "synthetic sEMG from {}: {} channel(s), {} Hz, {}-bit, seed {}, session {:.3f} s",
           o.scenario, channels, rate_hz, adc_bits, seed,
@@ -323,6 +347,13 @@ int main(int argc, char** argv) {
   action.sa_flags = 0;  // no SA_RESTART: the sleep returns at once
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+  if (o.paced) {
+    struct sigaction advance {};
+    advance.sa_handler = OnAdvance;
+    sigemptyset(&advance.sa_mask);
+    advance.sa_flags = SA_RESTART;  // the next sample's deadline is kept
+    sigaction(SIGUSR1, &advance, nullptr);
+  }
   std::signal(SIGPIPE, SIG_IGN);  // stdout may be a pipe the test has closed
 
   // Sample 0 is acquired at start_mono_ns; its wall-clock time goes out in the start line.
@@ -382,6 +413,11 @@ int main(int argc, char** argv) {
     SleepUntil(deadline_ns);
     if (g_stop) break;
     std::uint8_t frame_flags = 0;
+    if (g_advance) {
+      g_advance = 0;
+      const std::string label = source->AdvancePhase();
+      spdlog::info("SIGUSR1 at sample {}: phase '{}' starts", seq, label);
+    }
     if (!source->Next(counts.data(), frame_flags)) {
       reason = "end of recording";
       break;

@@ -1,6 +1,8 @@
 // The calibration flow with a person's command (domain 73): the simulated board (a user at rest,
-// then contracting as hard as they can, then at rest again), tentacle-sensing and tentacle-control
-// as processes, and `tentaclectl calibrate` as the operator would run it. The first calibration
+// then contracting as hard as they can, then at rest again, each step taken when the test signals
+// it, as a user follows the operator's prompts: --paced), tentacle-sensing and tentacle-control
+// as processes, and `tentaclectl calibrate` as the operator would run it. Nothing depends on how
+// fast the processes start: the user contracts when tentaclectl says "CONTRACT NOW". The first calibration
 // guides rest and MVC with a countdown, is accepted and stored, and control uses it; a second one
 // without a real contraction is rejected with its reason; `tentaclectl load` reports whether
 // control now has a usable profile.
@@ -26,12 +28,6 @@ namespace {
 
 using std::chrono::milliseconds;
 
-std::int64_t RealtimeNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
 std::string Joined(ChildProcess& process) {
   std::string all;
   for (const auto& line : process.AllLines()) all += line + "\n";
@@ -45,10 +41,6 @@ std::string ReadFile(const std::string& path) {
   return buffer.str();
 }
 
-void SleepUntilNs(std::int64_t t_ns) {
-  while (RealtimeNs() < t_ns) std::this_thread::sleep_for(milliseconds(10));
-}
-
 TEST(Tentaclectl, CalibrateGuidesStoresRejectsAndLoads) {
   const std::string dir = ::testing::TempDir() + "/tentaclectl";
   std::filesystem::remove_all(dir);
@@ -58,12 +50,11 @@ TEST(Tentaclectl, CalibrateGuidesStoresRejectsAndLoads) {
     config << "profile_dir: \"" << dir << "/profiles\"\n";
   }
   const std::vector<std::string> domain = {"--domain", "73"};
-  const std::int64_t t0_ns = RealtimeNs() + 1'000'000'000;
   ChildProcess board(BinPath("tentacle-sim-emg"),
                      {"--link", dir + "/emg", "--scenario",
                       std::string(TENTACLE_SOURCE_DIR) +
                           "/tests/integration/data/calibration_session.txtpb",
-                      "--start-at-ns", std::to_string(t0_ns), "--log-level", "warn"},
+                      "--paced"},
                      {}, dir + "/sim-emg.stderr");
   ASSERT_TRUE(board.WaitForLine(
       [](const std::string& l) { return l.find("start_time_ns") != std::string::npos; },
@@ -77,20 +68,26 @@ TEST(Tentaclectl, CalibrateGuidesStoresRejectsAndLoads) {
                        {"--config", dir + "/control.txtpb", "--domain", "73"}, {},
                        dir + "/control.stderr");
 
-  // Started 5.5 s in, tentaclectl asks within about a second: rest (2.5 s) ends before the
-  // contraction at 10 s, and the 3 s contraction phase overlaps it by 1.5 s or more.
-  SleepUntilNs(t0_ns + 5'500'000'000);
-  auto calibrate = [&](const std::string& user, const std::string& what) {
+  // The user rests until tentaclectl says "CONTRACT NOW"; with `contract` they then contract
+  // (the board's next phase), otherwise they go on resting.
+  auto calibrate = [&](const std::string& user, const std::string& what, bool contract) {
     ChildProcess tool(BinPath("tentaclectl"),
                       {"calibrate", "--user", user, "--rest-s", "2.5", "--contraction-s", "3",
                        "--yes", "--domain", "73"},
                       {}, dir + "/" + user + ".stderr");
+    const bool prompted = tool.WaitForLine(
+        [](const std::string& l) { return l.find("CONTRACT NOW") != std::string::npos; },
+        milliseconds(30000)).has_value();
+    EXPECT_TRUE(prompted) << "tentaclectl never said CONTRACT NOW for " << user;
+    if (prompted && contract) {
+      EXPECT_TRUE(board.Signal(SIGUSR1));
+    }
     const auto status = tool.Wait(milliseconds(30000));
     const std::string out = Joined(tool);
     std::printf("tentaclectl calibrate (%s):\n%s\n", what.c_str(), out.c_str());
     return std::make_pair(status.value_or(-1), out);
   };
-  const auto [good_status, good_out] = calibrate("ada", "accepted");
+  const auto [good_status, good_out] = calibrate("ada", "accepted", true);
   EXPECT_EQ(good_status, 0) << good_out;
   for (const char* text : {"1. Rest", "2. Then contract as hard as you can", "REST - relax",
                            "CONTRACT NOW", "Accepted: rest level"}) {
@@ -99,9 +96,10 @@ TEST(Tentaclectl, CalibrateGuidesStoresRejectsAndLoads) {
   EXPECT_NE(good_out.find(" 3 2 1"), std::string::npos) << "no countdown";
   EXPECT_TRUE(std::filesystem::exists(dir + "/profiles/ada/channel0.txtpb"));
 
-  // A second calibration (another user) during rest: no contraction, rejected with the reason.
-  SleepUntilNs(t0_ns + 17'000'000'000);
-  const auto [bad_status, bad_out] = calibrate("bob", "no contraction");
+  // The user relaxes (the board's third phase). A second calibration (another user) at rest: no
+  // contraction, rejected with the reason.
+  EXPECT_TRUE(board.Signal(SIGUSR1));
+  const auto [bad_status, bad_out] = calibrate("bob", "no contraction", false);
   EXPECT_EQ(bad_status, 1);
   EXPECT_NE(bad_out.find("Rejected: "), std::string::npos) << bad_out;
   EXPECT_FALSE(std::filesystem::exists(dir + "/profiles/bob/channel0.txtpb"));

@@ -199,16 +199,27 @@ EmgSynth::EmgSynth(const SynthSettings& settings) : settings_(settings) {
 }
 
 double EmgSynth::ActivationNow(Channel& channel, double time_s) const {
-  // Time only moves forward, so a cursor replaces ActivationAt's search.
-  while (channel.phase < channel.phases.size() &&
-         time_s >= channel.phase_start_s + channel.phases[channel.phase].duration_s) {
-    channel.phase_start_s += channel.phases[channel.phase].duration_s;
-    ++channel.phase;
+  if (operator_paced_) {
+    if (advance_pending_ && channel.phase < channel.phases.size()) {
+      ++channel.phase;
+      channel.phase_start_s = time_s;
+    }
+  } else {
+    // Time only moves forward, so a cursor replaces ActivationAt's search.
+    while (channel.phase < channel.phases.size() &&
+           time_s >= channel.phase_start_s + channel.phases[channel.phase].duration_s) {
+      channel.phase_start_s += channel.phases[channel.phase].duration_s;
+      ++channel.phase;
+    }
   }
   if (channel.phase >= channel.phases.size()) return 0.0;
   const ActivationPhase& phase = channel.phases[channel.phase];
-  const double fraction = (time_s - channel.phase_start_s) / phase.duration_s;
+  const double fraction = std::min(1.0, (time_s - channel.phase_start_s) / phase.duration_s);
   return phase.start_activation + (phase.end_activation - phase.start_activation) * fraction;
+}
+
+std::size_t EmgSynth::phase_index(int channel) const {
+  return channels_.at(static_cast<std::size_t>(channel)).phase;
 }
 
 bool EmgSynth::Next(std::uint16_t* counts, double* analog) {
@@ -271,6 +282,7 @@ bool EmgSynth::Next(std::uint16_t* counts, double* analog) {
     on_rail = on_rail || count == 0 || count == max_count_;
     counts[c] = count;
   }
+  advance_pending_ = false;
   ++sample_index_;
   return on_rail;
 }

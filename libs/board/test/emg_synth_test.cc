@@ -396,6 +396,46 @@ TEST(EmgSynth, ActivationProfile) {
   EXPECT_NEAR(synth.activation(0), 0.5, 1e-9);
 }
 
+TEST(EmgSynth, OperatorPacedPhasesHoldUntilAdvanced) {
+  SynthSettings s = Quiet();
+  s.channel_count = 2;
+  s.phases = {Phase(1, 0, 0), Phase(0.5, 0, 1), Phase(1, 0.2, 0.2), Phase(1, 0.7, 0.7, 1)};
+  EmgSynth synth(s);
+  synth.set_operator_paced(true);
+  std::uint16_t counts[2];
+  for (int i = 0; i < 3000; ++i) synth.Next(counts);  // 3 s: three times the first phase
+  EXPECT_EQ(synth.phase_index(0), 0u);
+  EXPECT_DOUBLE_EQ(synth.activation(0), 0.0);
+  EXPECT_DOUBLE_EQ(synth.activation(1), 0.7);  // channel 1's only phase holds too
+  synth.AdvancePhase();
+  synth.Next(counts);
+  EXPECT_EQ(synth.phase_index(0), 1u);
+  EXPECT_EQ(synth.phase_index(1), 1u);  // channel 1 is past its last phase: rest
+  EXPECT_DOUBLE_EQ(synth.activation(1), 0.0);
+  for (int i = 0; i < 250; ++i) synth.Next(counts);  // the ramp starts where it was advanced
+  EXPECT_NEAR(synth.activation(0), 0.5, 1e-9);
+  for (int i = 0; i < 2000; ++i) synth.Next(counts);  // and holds its end past its duration
+  EXPECT_DOUBLE_EQ(synth.activation(0), 1.0);
+  synth.AdvancePhase();
+  synth.AdvancePhase();  // twice before one sample is one advance
+  synth.Next(counts);
+  EXPECT_EQ(synth.phase_index(0), 2u);
+  EXPECT_DOUBLE_EQ(synth.activation(0), 0.2);
+  synth.AdvancePhase();
+  synth.Next(counts);
+  synth.AdvancePhase();  // past the last phase: stays at rest
+  synth.Next(counts);
+  EXPECT_EQ(synth.phase_index(0), 3u);
+  EXPECT_DOUBLE_EQ(synth.activation(0), 0.0);
+
+  EmgSynth clocked(s);  // not paced: AdvancePhase does nothing, the clock runs the phases
+  clocked.AdvancePhase();
+  clocked.Next(counts);
+  EXPECT_EQ(clocked.phase_index(0), 0u);
+  for (int i = 0; i < 1600; ++i) clocked.Next(counts);
+  EXPECT_EQ(clocked.phase_index(0), 2u);
+}
+
 TEST(EmgSynth, InvalidSettingsAreRefused) {
   SynthSettings s;
   s.channel_count = 0;

@@ -85,6 +85,17 @@ class EmgSynth {
   /// Allocates nothing.
   bool Next(std::uint16_t* counts, double* analog = nullptr);
 
+  /// Paced by an operator instead of the clock (a simulated user who follows the prompts of a
+  /// calibration): a phase then ends only at AdvancePhase(), and past its duration it holds its
+  /// end activation. Off by default: the phases run back to back on the clock.
+  void set_operator_paced(bool paced) { operator_paced_ = paced; }
+  bool operator_paced() const { return operator_paced_; }
+  /// When operator-paced: every channel's current phase ends before the next sample, where the
+  /// next phase starts. Safe to call between any two Next(); no effect otherwise.
+  void AdvancePhase() { advance_pending_ = operator_paced_; }
+  /// Index of `channel`'s current phase among its own phases (its count once all have ended).
+  std::size_t phase_index(int channel) const;
+
   const SynthSettings& settings() const { return settings_; }
   std::uint64_t sample_index() const { return sample_index_; }  ///< samples produced so far
   /// Activation of `channel` in the last sample produced.
@@ -128,6 +139,8 @@ class EmgSynth {
   double fluctuation_norm_ = 1.0;      // 1 / sqrt(1 + amplitude_fluctuation^2)
   double artefact_probability_ = 0.0;  // per sample
   std::uint16_t max_count_ = 0;
+  bool operator_paced_ = false;
+  bool advance_pending_ = false;
   std::uint64_t sample_index_ = 0;
   std::uint64_t clipped_samples_ = 0;
   std::uint64_t artefacts_started_ = 0;
