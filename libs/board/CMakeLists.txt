@@ -6,7 +6,7 @@ set(TENTACLE_BOARD_FIRMWARE_DIR ${PROJECT_SOURCE_DIR}/firmware/acquisition_board
 tentacle_cc_library(NAME board
   SRCS src/frame.cc src/frame_fuzz.cc src/board_reader.cc src/random.cc src/emg_synth.cc
        src/adc_recording.cc
-  DEPS tentacle::serial tentacle::dsp tentacle::random)
+  DEPS tentacle::serial tentacle::dsp tentacle::random PRIVATE_DEPS tentacle::textio)
 # board_frame.h is the firmware's: one copy of the layout and CRCs for both sides.
 target_include_directories(tentacle_board PUBLIC $<BUILD_INTERFACE:${TENTACLE_BOARD_FIRMWARE_DIR}>)
 

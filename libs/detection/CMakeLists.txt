@@ -1,7 +1,7 @@
 # Contact detection on motor current (docs/detection.md): pure C++, no middleware.
 tentacle_cc_library(NAME detection
   SRCS src/low_pass.cc src/contact_detector.cc src/motor_log.cc
-  DEPS tentacle::dsp)
+  DEPS tentacle::dsp PRIVATE_DEPS tentacle::textio)
 
 tentacle_cc_test(NAME detection_test
   SRCS test/low_pass_test.cc test/contact_detector_test.cc test/irregular_sampling_test.cc

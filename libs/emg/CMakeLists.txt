@@ -2,7 +2,7 @@
 tentacle_cc_library(NAME emg
   SRCS src/emg_chain_config.cc src/emg_chain.cc src/burst_finder.cc
        src/recording_reader.cc
-  DEPS tentacle::dsp)
+  DEPS tentacle::dsp PRIVATE_DEPS tentacle::textio)
 
 tentacle_cc_test(NAME emg_test
   SRCS test/emg_chain_test.cc test/envelope_test.cc test/recording_reader_test.cc

@@ -1,11 +1,7 @@
 // Strict parser of single-channel ADC recordings.
 #include "tentacle/board/adc_recording.h"
 
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
-#include <fstream>
-#include <sstream>
+#include "tentacle/textio/lines.h"
 
 namespace tentacle::board {
 
@@ -13,29 +9,14 @@ namespace {
 
 constexpr std::string_view kStfMagic = "# Simple Text Format";
 
-std::string_view Trim(std::string_view text) {
-  while (!text.empty() && (text.front() == ' ' || text.front() == '\t')) text.remove_prefix(1);
-  while (!text.empty() && (text.back() == ' ' || text.back() == '\t' || text.back() == '\r')) {
-    text.remove_suffix(1);
-  }
-  return text;
-}
+using textio::Trim;
 
 bool ParseInteger(std::string_view text, long& value) {
-  if (text.empty() || text.size() > 12) return false;
-  const std::string copy(text);
-  char* end = nullptr;
-  errno = 0;
-  value = std::strtol(copy.c_str(), &end, 10);
-  return errno == 0 && end == copy.c_str() + copy.size();
+  return text.size() <= 12 && textio::ParseInteger(text, &value);
 }
 
 bool ParseNumber(std::string_view text, double& value) {
-  if (text.empty()) return false;
-  const std::string copy(text);
-  char* end = nullptr;
-  value = std::strtod(copy.c_str(), &end);
-  return end == copy.c_str() + copy.size() && std::isfinite(value);
+  return textio::ParseNumber(text, &value) == textio::NumberKind::kNumber;
 }
 
 bool HasLetter(std::string_view text) {
@@ -53,15 +34,12 @@ bool HasLetter(std::string_view text) {
 
 AdcRecording ParseAdcRecording(std::string_view text, const std::string& source) {
   AdcRecording recording;
-  std::size_t line_number = 0;
-  std::size_t blank_line = 0;  // first blank line seen; only trailing ones are allowed
+  textio::LineReader lines(text);
   bool first = true;
   bool in_header = false;
-  while (!text.empty()) {
-    const std::size_t newline = text.find('\n');
-    std::string_view raw = text.substr(0, newline);
-    text.remove_prefix(newline == std::string_view::npos ? text.size() : newline + 1);
-    ++line_number;
+  std::string_view raw;
+  while (lines.Next(&raw)) {
+    const std::size_t line_number = lines.number();
     const std::string_view line = Trim(raw);
     if (first) {
       first = false;
@@ -72,10 +50,10 @@ AdcRecording ParseAdcRecording(std::string_view text, const std::string& source)
       }
     }
     if (line.empty()) {
-      if (blank_line == 0) blank_line = line_number;
+      lines.NoteBlank();  // only trailing blank lines are allowed
       continue;
     }
-    if (blank_line != 0) Fail(source, blank_line, "blank line inside the data");
+    if (lines.first_blank() != 0) Fail(source, lines.first_blank(), "blank line inside the data");
     if (line.front() == '#') {
       if (!recording.simple_text_format) {
         Fail(source, line_number,
@@ -139,12 +117,9 @@ AdcRecording ParseAdcRecording(std::string_view text, const std::string& source)
 }
 
 AdcRecording ReadAdcRecording(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw RecordingError(path + ": cannot open the recording");
-  std::ostringstream content;
-  content << file.rdbuf();
-  if (file.bad()) throw RecordingError(path + ": read error");
-  return ParseAdcRecording(content.str(), path);
+  std::string content, error;
+  if (!textio::ReadWholeFile(path, &content, &error)) throw RecordingError(path + ": " + error);
+  return ParseAdcRecording(content, path);
 }
 
 }  // namespace tentacle::board

@@ -45,14 +45,7 @@ SynthSettings SynthSettingsFromScenario(const config::Scenario& scenario) {
 }
 
 SynthSettings LoadSynthSettings(const std::string& path, double rate_hz, int channel_count) {
-  config::Scenario scenario;
-  config::LoadTextFile(path, scenario);
-  SynthSettings settings;
-  try {
-    settings = SynthSettingsFromScenario(scenario);
-  } catch (const config::ConfigError& error) {
-    throw config::ConfigError(path + ": " + error.what());
-  }
+  SynthSettings settings = config::LoadConverted<config::Scenario>(path, SynthSettingsFromScenario);
   if (rate_hz > 0.0) settings.sample_rate_hz = rate_hz;
   if (channel_count > 0) settings.channel_count = channel_count;
   const std::string error = ValidateSynthSettings(settings);

@@ -30,21 +30,14 @@ CalibratorConfig CalibratorConfigFromSettings(const tentacle::config::Calibrator
   if (settings.has_wait_for_next_phase()) {
     config.wait_for_next_phase = settings.wait_for_next_phase();
   }
-  const std::string problem = config.Validate();
-  if (!problem.empty()) {
-    throw tentacle::config::ConfigError(settings.GetTypeName() + ": " + problem);
-  }
-  return config;
+  return tentacle::config::Validated(config, settings);
 }
 
 CalibratorConfig LoadCalibratorConfig(const std::string& path) {
-  tentacle::config::CalibratorSettings settings;
-  tentacle::config::LoadTextFile(path, settings);
-  try {
-    return CalibratorConfigFromSettings(settings);
-  } catch (const tentacle::config::ConfigError& error) {
-    throw tentacle::config::ConfigError(path + ": " + error.what());
-  }
+  return tentacle::config::LoadConverted<tentacle::config::CalibratorSettings>(
+      path, [](const tentacle::config::CalibratorSettings& settings) {
+        return CalibratorConfigFromSettings(settings);
+      });
 }
 
 }  // namespace tentacle::calibration

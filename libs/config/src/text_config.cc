@@ -165,6 +165,10 @@ void RequireInRange(double value, const std::string& field, double low, double h
   }
 }
 
+void ThrowIfInvalid(const std::string& problem, const google::protobuf::Message& settings) {
+  if (!problem.empty()) throw ConfigError(settings.GetTypeName() + ": " + problem);
+}
+
 std::string FormatValue(double value) {
   char text[32];
   std::snprintf(text, sizeof(text), "%g", value);

@@ -54,21 +54,14 @@ VelocityLawConfig VelocityLawConfigFromSettings(
       config.limits.at_limit_tolerance_deg = limits.at_limit_tolerance_deg();
     }
   }
-  const std::string problem = config.Validate();
-  if (!problem.empty()) {
-    throw tentacle::config::ConfigError(settings.GetTypeName() + ": " + problem);
-  }
-  return config;
+  return tentacle::config::Validated(config, settings);
 }
 
 VelocityLawConfig LoadVelocityLawConfig(const std::string& path) {
-  tentacle::config::VelocityLawSettings settings;
-  tentacle::config::LoadTextFile(path, settings);
-  try {
-    return VelocityLawConfigFromSettings(settings);
-  } catch (const tentacle::config::ConfigError& error) {
-    throw tentacle::config::ConfigError(path + ": " + error.what());
-  }
+  return tentacle::config::LoadConverted<tentacle::config::VelocityLawSettings>(
+      path, [](const tentacle::config::VelocityLawSettings& settings) {
+        return VelocityLawConfigFromSettings(settings);
+      });
 }
 
 }  // namespace tentacle::control

@@ -7,42 +7,37 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <optional>
+
+#include "tentacle/textio/lines.h"
 
 namespace tentacle::detection {
 
 namespace {
 
-std::string Trim(const std::string& text) {
-  std::size_t begin = 0;
-  std::size_t end = text.size();
-  while (begin < end && (text[begin] == ' ' || text[begin] == '\t')) ++begin;
-  while (end > begin && (text[end - 1] == ' ' || text[end - 1] == '\t')) --end;
-  std::string out = text.substr(begin, end - begin);
-  if (out.size() >= 2 && out.front() == '"' && out.back() == '"')
-    out = out.substr(1, out.size() - 2);
-  return out;
+// A field without its blanks and without the double quotes a spreadsheet may put around it.
+std::string Trim(std::string_view text) {
+  text = textio::Trim(text);
+  if (text.size() >= 2 && text.front() == '"' && text.back() == '"') {
+    text = text.substr(1, text.size() - 2);
+  }
+  return std::string(text);
 }
 
-std::vector<std::string> SplitFields(const std::string& line) {
+std::vector<std::string> SplitFields(std::string_view line) {
   std::vector<std::string> fields;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    fields.push_back(Trim(line.substr(start, comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
+  for (const std::string_view field : textio::Split(line, ',')) fields.push_back(Trim(field));
   return fields;
 }
 
-bool IsSkippable(const std::string& line) {
+bool IsSkippable(std::string_view line) {
   const std::string trimmed = Trim(line);
   return trimmed.empty() || trimmed.front() == '#';
 }
 
 // Why the header is not comma-separated CSV, or nothing when it may be.
-std::optional<std::string> UnknownFormat(const std::string& header) {
+std::optional<std::string> UnknownFormat(std::string_view header) {
   for (const char c : header) {
     const auto u = static_cast<unsigned char>(c);
     if (u == 0 || (u < 0x20 && c != '\t')) {
@@ -68,16 +63,16 @@ std::optional<std::string> UnknownFormat(const std::string& header) {
 std::optional<std::string> ParseNumber(const std::string& field, const std::string& column,
                                        double* value) {
   if (field.empty()) return column + " is empty";
-  char* end = nullptr;
-  const double parsed = std::strtod(field.c_str(), &end);
-  if (end == field.c_str() || *end != '\0') {
-    return column + " '" + field + "' is not a number";
+  switch (textio::ParseNumber(field, value)) {
+    case textio::NumberKind::kNumber:
+      return std::nullopt;
+    case textio::NumberKind::kNonFinite:
+      if (std::isnan(*value)) return column + " is NaN";
+      return column + " '" + field + "' is not finite";
+    case textio::NumberKind::kText:
+      break;
   }
-  if (std::isnan(parsed)) return column + " is NaN";
-  // Overflow comes back as infinity; underflow (a harmless tiny value) is accepted.
-  if (!std::isfinite(parsed)) return column + " '" + field + "' is not finite";
-  *value = parsed;
-  return std::nullopt;
+  return column + " '" + field + "' is not a number";
 }
 
 }  // namespace
@@ -88,14 +83,16 @@ MotorLogError::MotorLogError(const std::string& source, int line, const std::str
       line_(line) {}
 
 MotorLog ParseMotorLogCsv(std::istream& in, const std::string& source) {
-  std::string line;
-  int line_number = 0;
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  textio::LineReader lines(text);
+  std::string_view line;
   bool have_header = false;
-  while (!have_header && std::getline(in, line)) {
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  while (!have_header && lines.Next(&line)) {
     if (!IsSkippable(line)) have_header = true;
   }
+  int line_number = static_cast<int>(lines.number());
   if (!have_header) {
     throw MotorLogError(source, std::max(line_number, 1),
                         "no CSV header (expected one naming t_s and current_ma)");
@@ -130,9 +127,8 @@ MotorLog ParseMotorLogCsv(std::istream& in, const std::string& source) {
   MotorLog log;
   log.has_velocity = velocity_column >= 0;
   log.has_present_velocity = present_column >= 0;
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  while (lines.Next(&line)) {
+    line_number = static_cast<int>(lines.number());
     if (IsSkippable(line)) continue;
     const std::vector<std::string> fields = SplitFields(line);
     if (fields.size() != names.size()) {
@@ -207,9 +203,8 @@ std::vector<Detection> DetectInLog(const MotorLog& log, const ContactDetectorCon
   std::vector<Detection> detections;
   for (const MotorLogRow& row : log.rows) {
     const double velocity = log.has_velocity ? row.velocity_rad_s : always_moving_rad_s;
-    const double present = log.has_velocity || log.has_present_velocity
-                               ? row.present_velocity_rad_s
-                               : always_moving_rad_s;
+    const double present = log.has_velocity || log.has_present_velocity ? row.present_velocity_rad_s
+                                                                        : always_moving_rad_s;
     const Phase before = detector.phase();
     if (auto detection = detector.Update(row.t_s, row.current_ma, velocity, present)) {
       detections.push_back(*detection);

@@ -2,13 +2,10 @@
 #include "tentacle/emg/recording_reader.h"
 
 #include <algorithm>
-#include <cerrno>
-#include <charconv>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <memory>
 #include <sstream>
+
+#include "tentacle/textio/lines.h"
 
 namespace tentacle::emg {
 
@@ -24,57 +21,14 @@ std::string Number(double value) {
   return out.str();
 }
 
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) {
-    s.remove_suffix(1);
-  }
-  return s;
-}
+using textio::LineReader;
+using textio::NumberKind;
+using textio::ParseNumber;
+using textio::Split;
+using textio::SplitWhitespace;
+using textio::Trim;
 
-std::string Quote(std::string_view s) {
-  std::string out = "'";
-  for (char c : s.substr(0, kMaxQuoted)) {
-    out += (static_cast<unsigned char>(c) < 0x20) ? '?' : c;
-  }
-  if (s.size() > kMaxQuoted) out += "...";
-  return out + "'";
-}
-
-enum class FieldKind { kNumber, kNonFinite, kText };
-
-FieldKind ParseField(std::string_view field, double* value) {
-  field = Trim(field);
-  if (!field.empty() && field.front() == '+') field.remove_prefix(1);  // from_chars rejects '+'
-  if (field.empty()) return FieldKind::kText;
-  const char* end = field.data() + field.size();
-  auto [ptr, ec] = std::from_chars(field.data(), end, *value, std::chars_format::general);
-  if (ec != std::errc() || ptr != end) return FieldKind::kText;
-  return std::isfinite(*value) ? FieldKind::kNumber : FieldKind::kNonFinite;
-}
-
-// Splits text into lines (without '\n'), numbering from 1; a final '\n' does not start a line.
-class Lines {
- public:
-  explicit Lines(std::string_view text) : rest_(text) {
-    // A UTF-8 byte order mark is not part of the first line.
-    if (rest_.substr(0, 3) == "\xEF\xBB\xBF") rest_.remove_prefix(3);
-  }
-  bool Next(std::string_view* line) {
-    if (rest_.empty()) return false;
-    const std::size_t eol = rest_.find('\n');
-    *line = rest_.substr(0, eol);
-    rest_ = eol == std::string_view::npos ? std::string_view() : rest_.substr(eol + 1);
-    ++number_;
-    if (!line->empty() && line->back() == '\r') line->remove_suffix(1);
-    return true;
-  }
-  std::size_t number() const { return number_; }
-
- private:
-  std::string_view rest_;
-  std::size_t number_ = 0;
-};
+std::string Quote(std::string_view s) { return textio::Quote(s, kMaxQuoted); }
 
 class Parser {
  public:
@@ -101,45 +55,18 @@ class Parser {
 
   // Blank lines are accepted only at the end; inside the data they would shift every later
   // sample in time without anyone noticing.
-  void NoteBlank() {
-    if (first_blank_ == 0) first_blank_ = lines_.number();
-  }
+  void NoteBlank() { lines_.NoteBlank(); }
   void CheckNoBlankBefore() const {
-    if (first_blank_ != 0) FailAt(first_blank_, "blank line inside the data");
+    if (lines_.first_blank() != 0) FailAt(lines_.first_blank(), "blank line inside the data");
   }
 
   std::size_t line() const { return lines_.number(); }
   const std::string& source() const { return source_; }
 
  private:
-  Lines lines_;
+  LineReader lines_;
   std::string source_;
-  std::size_t first_blank_ = 0;
 };
-
-std::vector<std::string_view> Split(std::string_view line, char separator) {
-  std::vector<std::string_view> fields;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(separator, start);
-    fields.push_back(line.substr(start, comma - start));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return fields;
-}
-
-std::vector<std::string_view> SplitWhitespace(std::string_view line) {
-  std::vector<std::string_view> fields;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
-    if (i > start) fields.push_back(line.substr(start, i - start));
-  }
-  return fields;
-}
 
 void CheckTimeColumn(const Parser& parser, Recording& recording,
                      const std::vector<std::size_t>& sample_lines) {
@@ -190,11 +117,11 @@ Recording ParseCsv(Parser& parser) {
     parser.CheckNoBlankBefore();
     const std::vector<std::string_view> fields = Split(line, ',');
     std::vector<double> values(fields.size());
-    std::vector<FieldKind> kinds(fields.size());
+    std::vector<NumberKind> kinds(fields.size());
     bool all_text = true;
     for (std::size_t i = 0; i < fields.size(); ++i) {
-      kinds[i] = ParseField(fields[i], &values[i]);
-      if (kinds[i] != FieldKind::kText) all_text = false;
+      kinds[i] = ParseNumber(fields[i], &values[i]);
+      if (kinds[i] != NumberKind::kText) all_text = false;
     }
     const bool is_header = first_line && all_text;
     first_line = false;
@@ -212,10 +139,10 @@ Recording ParseCsv(Parser& parser) {
     for (std::size_t i = 0; i < fields.size(); ++i) {
       const std::string which =
           columns == 1 ? "value" : (i == 0 ? "field 1 (time)" : "field 2 (value)");
-      if (kinds[i] == FieldKind::kText) {
+      if (kinds[i] == NumberKind::kText) {
         parser.Fail(which + " " + Quote(Trim(fields[i])) + " is not a number");
       }
-      if (kinds[i] == FieldKind::kNonFinite) {
+      if (kinds[i] == NumberKind::kNonFinite) {
         parser.Fail(which + " " + Quote(Trim(fields[i])) + " is not a finite number");
       }
     }
@@ -252,7 +179,7 @@ Recording ParseSimpleText(Parser& parser) {
       const std::string_view value = Trim(trimmed.substr(sep + 2));
       if (key == kStfRateKey) {
         double rate = 0.0;
-        if (ParseField(value, &rate) != FieldKind::kNumber || rate <= 0.0) {
+        if (ParseNumber(value, &rate) != NumberKind::kNumber || rate <= 0.0) {
           parser.Fail("sampling rate " + Quote(value) + " is not a positive number");
         }
         recording.sample_rate_hz = rate;
@@ -271,12 +198,12 @@ Recording ParseSimpleText(Parser& parser) {
                   " values on the line; expected one (single-channel recording)");
     }
     double value = 0.0;
-    switch (ParseField(fields[0], &value)) {
-      case FieldKind::kNumber:
+    switch (ParseNumber(fields[0], &value)) {
+      case NumberKind::kNumber:
         break;
-      case FieldKind::kNonFinite:
+      case NumberKind::kNonFinite:
         parser.Fail("value " + Quote(fields[0]) + " is not a finite number");
-      case FieldKind::kText:
+      case NumberKind::kText:
         parser.Fail("value " + Quote(fields[0]) + " is not a number");
     }
     recording.samples.push_back(value);
@@ -308,7 +235,7 @@ std::optional<RecordingFormat> ParseRecordingFormat(const std::string& text) {
 
 Recording ParseRecording(std::string_view text, const std::string& source, RecordingFormat format) {
   if (format == RecordingFormat::kAuto) {
-    Lines probe(text);
+    LineReader probe(text);
     std::string_view first;
     if (!probe.Next(&first)) throw RecordingError(source + ": empty file, no samples");
     const std::string_view trimmed = Trim(first);
@@ -326,18 +253,8 @@ Recording ParseRecording(std::string_view text, const std::string& source, Recor
 }
 
 Recording ReadRecording(const std::string& path, RecordingFormat format) {
-  struct Closer {
-    void operator()(std::FILE* f) const { std::fclose(f); }
-  };
-  std::unique_ptr<std::FILE, Closer> file(std::fopen(path.c_str(), "rb"));
-  if (!file) throw RecordingError(path + ": cannot open: " + std::strerror(errno));
-  std::string text;
-  char buffer[1 << 16];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, file.get())) > 0) text.append(buffer, n);
-  if (std::ferror(file.get()) != 0) {
-    throw RecordingError(path + ": cannot read: " + std::strerror(errno));
-  }
+  std::string text, error;
+  if (!textio::ReadWholeFile(path, &text, &error)) throw RecordingError(path + ": " + error);
   return ParseRecording(text, path, format);
 }
 

@@ -20,21 +20,14 @@ ZonesConfig ZonesConfigFromSettings(const tentacle::config::HapticZonesSettings&
     config.onset_intensity = static_cast<float>(settings.onset_intensity());
   }
   if (settings.has_onset_duration_s()) config.onset_duration_s = settings.onset_duration_s();
-  const std::string problem = config.Validate();
-  if (!problem.empty()) {
-    throw tentacle::config::ConfigError(settings.GetTypeName() + ": " + problem);
-  }
-  return config;
+  return tentacle::config::Validated(config, settings);
 }
 
 ZonesConfig LoadZonesConfig(const std::string& path) {
-  tentacle::config::HapticZonesSettings settings;
-  tentacle::config::LoadTextFile(path, settings);
-  try {
-    return ZonesConfigFromSettings(settings);
-  } catch (const tentacle::config::ConfigError& error) {
-    throw tentacle::config::ConfigError(path + ": " + error.what());
-  }
+  return tentacle::config::LoadConverted<tentacle::config::HapticZonesSettings>(
+      path, [](const tentacle::config::HapticZonesSettings& settings) {
+        return ZonesConfigFromSettings(settings);
+      });
 }
 
 }  // namespace tentacle::haptics

@@ -27,13 +27,10 @@ ContactDetectorConfig ContactDetectorConfigFromSettings(
 
 ContactDetectorConfig LoadContactDetectorConfig(const std::string& path,
                                                 const ContactDetectorConfig& base) {
-  tentacle::config::DetectionServiceConfig config;
-  tentacle::config::LoadTextFile(path, config);
-  try {
-    return ContactDetectorConfigFromSettings(config.detector(), base);
-  } catch (const tentacle::config::ConfigError& error) {
-    throw tentacle::config::ConfigError(path + ": " + error.what());
-  }
+  return tentacle::config::LoadConverted<tentacle::config::DetectionServiceConfig>(
+      path, [&base](const tentacle::config::DetectionServiceConfig& config) {
+        return ContactDetectorConfigFromSettings(config.detector(), base);
+      });
 }
 
 }  // namespace tentacle::detection

@@ -43,4 +43,28 @@ std::string InFile(const std::string& path, const std::string& what);
 /// a period, timeout or rate, where zero or less would make a loop spin.
 void RequireInRange(double value, const std::string& field, double low, double high);
 
+/// Throws ConfigError "<settings' type name>: problem" unless `problem` is empty.
+void ThrowIfInvalid(const std::string& problem, const google::protobuf::Message& settings);
+
+/// `config` (a plain config struct with `std::string Validate() const`, built from `settings`)
+/// when it validates; otherwise the ConfigError of ThrowIfInvalid.
+template <typename Config>
+Config Validated(Config config, const google::protobuf::Message& settings) {
+  ThrowIfInvalid(config.Validate(), settings);
+  return config;
+}
+
+/// Loads `path` as a `Settings` message and returns `convert(settings)`, every ConfigError of
+/// either step naming the file first: the one shape of every Load...Config(path).
+template <typename Settings, typename Convert>
+auto LoadConverted(const std::string& path, Convert&& convert) {
+  Settings settings;
+  LoadTextFile(path, settings);
+  try {
+    return convert(settings);
+  } catch (const ConfigError& error) {
+    throw ConfigError(path + ": " + error.what());
+  }
+}
+
 }  // namespace tentacle::config
