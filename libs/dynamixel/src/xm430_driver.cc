@@ -54,6 +54,10 @@ void Xm430Pair::WriteGoals(const std::array<double, 2>& goal_rad_s) {
 
 bool Xm430Pair::Cycle(const std::array<double, 2>& goal_rad_s, std::array<ServoState, 2>& states) {
   WriteGoals(goal_rad_s);
+  return ReadStates(states);
+}
+
+bool Xm430Pair::ReadStates(std::array<ServoState, 2>& states) {
   std::uint8_t block[2 * xm430::kStateBlockSize];
   std::uint8_t errors[2];
   if (options_.fast_sync_read) {

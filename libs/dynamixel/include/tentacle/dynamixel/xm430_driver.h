@@ -43,6 +43,8 @@ class Xm430Pair {
   /// One bus cycle: writes both goal velocities (rad/s, clamped to the velocity limit) and reads
   /// both states. Returns false when a servo reported a hardware alert (states still filled).
   bool Cycle(const std::array<double, 2>& goal_rad_s, std::array<ServoState, 2>& states);
+  /// Only the state read of Cycle() (one Sync Read or Fast Sync Read).
+  bool ReadStates(std::array<ServoState, 2>& states);
   /// Only the goal velocities (rad/s, clamped), one Sync Write: no reply, so the bus is free
   /// again as soon as the bytes are out.
   void WriteGoals(const std::array<double, 2>& goal_rad_s);
