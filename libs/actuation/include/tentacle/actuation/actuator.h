@@ -22,7 +22,14 @@
 
 namespace tentacle::actuation {
 
-/// The motors are powered only while kActive. kFault: torque off, bus closed, retried.
+/// The motors are powered only while kActive. Transitions, all inside Step():
+///   kUnconfigured -> kInactive   the servos configured (else retried every reconnect_period_s)
+///   kInactive -> kActive         torque on (auto_activate), a lost reply retried
+///   kActive -> kFault            a lost device, a hardware alert, bus errors lasting
+///                                bus_fault_after_ms, or torque that cannot be enabled: torque
+///                                off, bus closed; reconfigured at the next step, then every
+///                                reconnect_period_s. After it only a fresh command moves.
+///   Shutdown(): torque off -> kInactive (kUnconfigured when never configured).
 enum class Lifecycle : std::uint8_t { kUnconfigured, kInactive, kActive, kFault };
 const char* LifecycleName(Lifecycle lifecycle);  ///< "UNCONFIGURED", "INACTIVE", ...
 
