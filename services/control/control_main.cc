@@ -61,7 +61,11 @@ class ControlService {
         [this](const msg::CalibrationRequest& r, const transport::ReceiveInfo&) {
           const auto request = calibration::FromMsg(r);
           std::lock_guard<std::mutex> lock(mutex_);
-          coordinator_.OnRequest(request);
+          if (request) {
+            coordinator_.OnRequest(*request);
+          } else {
+            coordinator_.PublishStatus();  // an unknown command changes nothing
+          }
         });
     envelope_reader_ = node.CreateReader<msg::EmgEnvelope>(
         transport::topic::kEmgEnvelope,

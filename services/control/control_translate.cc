@@ -2,6 +2,7 @@
 #include "control_translate.h"
 
 #include <ctime>
+#include <iterator>
 
 namespace tentacle::calibration {
 namespace {
@@ -15,22 +16,14 @@ std::string NowIso8601() {
 
 }  // namespace
 
-Request FromMsg(const msg::CalibrationRequest& r) {
+std::optional<Request> FromMsg(const msg::CalibrationRequest& r) {
+  // In the IDL's order.
+  constexpr Command kCommands[] = {Command::kStart, Command::kNextPhase, Command::kCancel,
+                                   Command::kLoad};
+  const auto command = static_cast<std::size_t>(r.command());
+  if (command >= std::size(kCommands)) return std::nullopt;
   Request out;
-  switch (r.command()) {
-    case msg::CALIBRATION_START:
-      out.command = Command::kStart;
-      break;
-    case msg::CALIBRATION_NEXT_PHASE:
-      out.command = Command::kNextPhase;
-      break;
-    case msg::CALIBRATION_CANCEL:
-      out.command = Command::kCancel;
-      break;
-    case msg::CALIBRATION_LOAD:
-      out.command = Command::kLoad;
-      break;
-  }
+  out.command = kCommands[command];
   out.user = r.user().to_string();
   out.channel = r.channel();
   out.method = r.method() == msg::CALIBRATION_RVC ? Method::kRvc : Method::kMvc;
@@ -42,23 +35,11 @@ Request FromMsg(const msg::CalibrationRequest& r) {
 }
 
 void ToMsg(const CalibrationStatus& in, msg::CalibrationState& s) {
-  switch (in.phase) {
-    case Phase::kIdle:
-      s.phase(msg::PHASE_IDLE);
-      break;
-    case Phase::kRest:
-      s.phase(msg::PHASE_REST);
-      break;
-    case Phase::kContraction:
-      s.phase(msg::PHASE_CONTRACTION);
-      break;
-    case Phase::kDone:
-      s.phase(msg::PHASE_DONE);
-      break;
-    case Phase::kRejected:
-      s.phase(msg::PHASE_REJECTED);
-      break;
-  }
+  // Indexed by Phase, which lists the IDL's phases in the IDL's order.
+  constexpr msg::CalibrationPhase kPhases[] = {msg::PHASE_IDLE, msg::PHASE_REST,
+                                               msg::PHASE_CONTRACTION, msg::PHASE_DONE,
+                                               msg::PHASE_REJECTED};
+  s.phase(kPhases[static_cast<std::size_t>(in.phase)]);
   s.method(in.method == Method::kRvc ? msg::CALIBRATION_RVC : msg::CALIBRATION_MVC);
   s.user(in.user);
   s.channel(static_cast<std::uint8_t>(in.channel));

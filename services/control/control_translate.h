@@ -2,6 +2,8 @@
 // CalibrationState, and the velocity law's direction to the IDL enum, in one place each.
 #pragma once
 
+#include <optional>
+
 #include "calibrationPubSubTypes.h"
 #include "controlPubSubTypes.h"
 #include "tentacle/calibration/calibration_coordinator.h"
@@ -9,8 +11,9 @@
 
 namespace tentacle::calibration {
 
-/// The request; a START carries the current UTC date for its profile.
-Request FromMsg(const msg::CalibrationRequest& r);
+/// The request (none for a command this control does not know); a START carries the current
+/// UTC date for its profile.
+std::optional<Request> FromMsg(const msg::CalibrationRequest& r);
 /// Fills `s` (reused, so a periodic status allocates nothing); the reason is cut to 255 bytes.
 void ToMsg(const CalibrationStatus& status, msg::CalibrationState& s);
 

@@ -2,6 +2,7 @@
 #include "session_translate.h"
 
 #include <algorithm>
+#include <iterator>
 
 namespace tentacle::session {
 
@@ -35,29 +36,13 @@ TactorSample FromMsg(const msg::TactorState& s) {
 }
 
 CalibrationSample FromMsg(const msg::CalibrationState& s) {
-  CalibrationSample out;
-  switch (s.phase()) {
-    case msg::PHASE_IDLE:
-      out.phase = CalibrationPhase::kIdle;
-      break;
-    case msg::PHASE_REST:
-      out.phase = CalibrationPhase::kRest;
-      break;
-    case msg::PHASE_CONTRACTION:
-      out.phase = CalibrationPhase::kContraction;
-      break;
-    case msg::PHASE_DONE:
-      out.phase = CalibrationPhase::kDone;
-      break;
-    case msg::PHASE_REJECTED:
-      out.phase = CalibrationPhase::kRejected;
-      break;
-  }
-  out.channel = s.channel();
-  out.user = s.user().to_string();
-  out.ready = s.ready();
-  out.reason = s.reason().to_string();
-  return out;
+  // In the IDL's order; a value beyond it (a newer control) reads as idle.
+  constexpr CalibrationPhase kPhases[] = {CalibrationPhase::kIdle, CalibrationPhase::kRest,
+                                          CalibrationPhase::kContraction, CalibrationPhase::kDone,
+                                          CalibrationPhase::kRejected};
+  const auto phase = static_cast<std::size_t>(s.phase());
+  return {phase < std::size(kPhases) ? kPhases[phase] : CalibrationPhase::kIdle, s.channel(),
+          s.user().to_string(), s.ready(), s.reason().to_string()};
 }
 
 msg::CalibrationRequest StartRequest(const CalibrationStep& step, const std::string& user) {

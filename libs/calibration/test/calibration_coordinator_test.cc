@@ -53,10 +53,9 @@ Request Simple(Command command, const std::string& user = "") {
 }
 
 std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
+  std::ostringstream text;
+  text << std::ifstream(path).rdbuf();
+  return text.str();
 }
 
 class CoordinatorTest : public ::testing::Test {

@@ -14,27 +14,9 @@ nlohmann::json Latency(const LatencyStatsMs& stats, const char* count_key) {
 }  // namespace
 
 nlohmann::json ToJson(const Summary& s) {
-  nlohmann::json j;
-  j["scenario"] = s.scenario;
-  j["calibration"] = s.calibration;
-  if (!s.calibration_reason.empty()) j["calibration_reason"] = s.calibration_reason;
-  j["response_latency_ms"] = Latency(s.response_latency, "trials");
-  j["response_latency_trials_ms"] = s.response_latency_trials_ms;
-  j["object_present"] = s.object_present;
-  j["contact_detected"] = s.contact_detection_delay_ms.has_value();
-  j["contact_detection_delay_ms"] = s.contact_detection_delay_ms
-                                        ? nlohmann::json(*s.contact_detection_delay_ms)
-                                        : nlohmann::json(nullptr);
-  j["false_contacts"] = s.false_contacts;
-  j["max_rotation_deg"] = s.max_rotation_deg;
-  j["zones_visited"] = s.zones_visited;
-  j["max_active_tactors"] = s.max_active_tactors;
-  j["deadline_misses_steady_state"] = s.deadline_misses_steady_state;
-  j["samples_lost"] = s.samples_lost_steady_state;
-  j["samples_lost_including_startup"] = s.samples_lost_including_startup;
-  j["misses_by_endpoint"] = nlohmann::json::array();
+  nlohmann::json by_endpoint = nlohmann::json::array();
   for (const auto& e : s.misses_by_endpoint) {
-    j["misses_by_endpoint"].push_back(
+    by_endpoint.push_back(
         {{"process", e.process},
          {"topic", e.topic},
          {"role", e.role == telemetry::EndpointRole::kWriter ? "writer" : "reader"},
@@ -42,7 +24,25 @@ nlohmann::json ToJson(const Summary& s) {
          {"samples_lost_steady_state", e.samples_lost_steady_state},
          {"samples_lost_total", e.samples_lost_total}});
   }
-  j["emg_to_bus_latency_ms"] = Latency(s.emg_to_bus_latency, "samples");
+  nlohmann::json j = {{"scenario", s.scenario},
+                      {"calibration", s.calibration},
+                      {"response_latency_ms", Latency(s.response_latency, "trials")},
+                      {"response_latency_trials_ms", s.response_latency_trials_ms},
+                      {"object_present", s.object_present},
+                      {"contact_detected", s.contact_detection_delay_ms.has_value()},
+                      {"contact_detection_delay_ms",
+                       s.contact_detection_delay_ms ? nlohmann::json(*s.contact_detection_delay_ms)
+                                                    : nlohmann::json(nullptr)},
+                      {"false_contacts", s.false_contacts},
+                      {"max_rotation_deg", s.max_rotation_deg},
+                      {"zones_visited", s.zones_visited},
+                      {"max_active_tactors", s.max_active_tactors},
+                      {"deadline_misses_steady_state", s.deadline_misses_steady_state},
+                      {"samples_lost", s.samples_lost_steady_state},
+                      {"samples_lost_including_startup", s.samples_lost_including_startup},
+                      {"misses_by_endpoint", std::move(by_endpoint)},
+                      {"emg_to_bus_latency_ms", Latency(s.emg_to_bus_latency, "samples")}};
+  if (!s.calibration_reason.empty()) j["calibration_reason"] = s.calibration_reason;
   return j;
 }
 

@@ -37,14 +37,15 @@ ActivationSample Activation(bool intention, std::int64_t origin_ns, bool calibra
 // A reading of the coiling servo at `t_ns`, with the goal written at `t_ns` from EMG `origin_ns`.
 MotorSample Motor(std::int64_t t_ns, double goal_rad_s, double rotation_deg,
                   std::int64_t origin_ns = 0, std::uint32_t id = 1) {
-  MotorSample m;
-  m.motor_id = id;
-  m.bus_time_ns = t_ns;
-  m.goal_write_time_ns = t_ns;
-  m.origin_time_ns = origin_ns;
-  m.goal_velocity_rad_s = goal_rad_s;
-  m.rotation_deg = rotation_deg;
-  return m;
+  return {id,
+          t_ns,
+          t_ns,
+          origin_ns,
+          goal_rad_s,
+          /*velocity_rad_s=*/0.0,
+          /*current_ma=*/0.0,
+          rotation_deg,
+          /*stop_reason=*/0};
 }
 
 telemetry::ProcessHealth Health(const std::string& process, std::int64_t pid, std::uint64_t missed,
