@@ -5,47 +5,66 @@
 
 #include <spdlog/spdlog.h>
 
-#include "tentacle/app/app.h"
+#include "tentacle/app/service.h"
 #include "tentacle/transport/writer.h"
 
-int main(int argc, char** argv) {
-  tentacle::app::App app("tentacle-demo-commander",
-                         "Publishes a constant velocity command (a stand-in for tentacle-control).");
+namespace {
+
+struct CommanderOptions {
   double velocity_rad_s = 1.0;
   double rate_hz = 1000.0;
-  app.flags().AddDouble("velocity", "commanded tentacle velocity, rad/s (> 0 coils)",
-                        &velocity_rad_s);
-  app.flags().AddDouble("rate", "commands per second, Hz", &rate_hz);
-  app.UseRealtime(65, /*has_loop=*/true);  // as the service it stands in for
-  if (auto code = app.Parse(argc, argv)) return *code;
-  if (!(rate_hz > 0 && rate_hz <= 10000)) {
-    spdlog::error("--rate {} is outside (0, 10000]", rate_hz);
-    return 2;
-  }
-  try {
-    auto options = app.NodeOptions();
-    if (options.name == "demo-commander") options.name = "control";
-    tentacle::transport::Node node(options);
-    auto writer = node.CreateWriter<tentacle::msg::VelocityCommand>(
+};
+
+class Commander {
+ public:
+  Commander(tentacle::app::App& app, tentacle::transport::Node& node, const CommanderOptions& o)
+      : app_(app), options_(o) {
+    writer_ = node.CreateWriter<tentacle::msg::VelocityCommand>(
         tentacle::transport::topic::kVelocityCommand);
-    tentacle::msg::VelocityCommand command;
-    command.velocity_rad_s(static_cast<float>(velocity_rad_s));
-    command.enable(true);
-    command.direction(velocity_rad_s > 0   ? tentacle::msg::DIRECTION_COIL
-                      : velocity_rad_s < 0 ? tentacle::msg::DIRECTION_UNCOIL
-                                           : tentacle::msg::DIRECTION_NONE);
-    spdlog::info("commanding {} rad/s at {} Hz as '{}'", velocity_rad_s, rate_hz, node.name());
-    const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate_hz));
+    command_.velocity_rad_s(static_cast<float>(o.velocity_rad_s));
+    command_.enable(true);
+    command_.direction(o.velocity_rad_s > 0   ? tentacle::msg::DIRECTION_COIL
+                       : o.velocity_rad_s < 0 ? tentacle::msg::DIRECTION_UNCOIL
+                                              : tentacle::msg::DIRECTION_NONE);
+    spdlog::info("commanding {} rad/s at {} Hz as '{}'", o.velocity_rad_s, o.rate_hz, node.name());
+  }
+
+  void Run() {
+    const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / options_.rate_hz));
     auto next = std::chrono::steady_clock::now();
-    app.EnterLoopRealtime("command loop");
-    while (!app.StopRequested()) {
-      writer->Write(command);
+    app_.EnterLoopRealtime("command loop");
+    while (!app_.StopRequested()) {
+      writer_->Write(command_);
       next += period;
       std::this_thread::sleep_until(next);
     }
-  } catch (const std::exception& error) {
-    spdlog::error("{}", error.what());
-    return 1;
   }
-  return 0;
+
+ private:
+  tentacle::app::App& app_;
+  const CommanderOptions options_;
+  tentacle::msg::VelocityCommand command_;
+  std::unique_ptr<tentacle::transport::Writer<tentacle::msg::VelocityCommand>> writer_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  tentacle::app::App app(
+      "tentacle-demo-commander",
+      "Publishes a constant velocity command (a stand-in for tentacle-control).");
+  CommanderOptions o;
+  app.flags().AddDouble("velocity", "commanded tentacle velocity, rad/s (> 0 coils)",
+                        &o.velocity_rad_s);
+  app.flags().AddDouble("rate", "commands per second, Hz", &o.rate_hz);
+  app.UseRealtime(65, /*has_loop=*/true);  // as the service it stands in for
+  app.set_default_node_name("control");
+  return tentacle::app::RunServiceWithoutConfig<Commander>(
+      app, argc, argv,
+      [&] {
+        return o.rate_hz > 0 && o.rate_hz <= 10000
+                   ? std::string()
+                   : fmt::format("--rate {} is outside (0, 10000]", o.rate_hz);
+      },
+      o);
 }

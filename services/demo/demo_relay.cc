@@ -2,49 +2,58 @@
 // frames, rectifies and smooths them into an activation, and publishes it on
 // tentacle/control/activation with the frame's origin time, so the monitor shows a two-hop chain
 // latency. Replaced by tentacle-sensing and tentacle-control in the full rig.
-#include <atomic>
 #include <cmath>
 
 #include <spdlog/spdlog.h>
 
-#include "tentacle/app/app.h"
+#include "tentacle/app/service.h"
 #include "tentacle/transport/writer.h"
+
+namespace {
+
+class Relay {
+ public:
+  Relay(tentacle::app::App&, tentacle::transport::Node& node) {
+    writer_ = node.CreateWriter<tentacle::msg::Activation>(tentacle::transport::topic::kActivation);
+    activation_.channel_count(1);
+    activation_.threshold(0.3F);
+    activation_.calibrated(false);
+    reader_ = node.CreateReader<tentacle::msg::EmgFrame>(
+        tentacle::transport::topic::kEmgRaw,
+        [this](const tentacle::msg::EmgFrame& frame, const tentacle::transport::ReceiveInfo&) {
+          OnFrame(frame);
+        });
+    spdlog::info("relaying on domain {}", node.domain_id());
+  }
+  ~Relay() {
+    reader_.reset();  // no callback into a half-destroyed relay
+    writer_.reset();
+  }
+
+ private:
+  void OnFrame(const tentacle::msg::EmgFrame& frame) {
+    // One-pole smoothing of the rectified, centred sample (time constant ~ 50 samples).
+    const double centred = static_cast<double>(frame.samples_raw()[0]) - 2048.0;
+    envelope_ += (std::fabs(centred) - envelope_) / 50.0;
+    const float level = static_cast<float>(std::min(1.0, envelope_ / 320.0));
+    activation_.activation()[0] = level;
+    activation_.intention(level > activation_.threshold());
+    activation_.direction(activation_.intention() ? tentacle::msg::DIRECTION_COIL
+                                                  : tentacle::msg::DIRECTION_NONE);
+    writer_->Write(activation_, frame.header().origin_time_ns());
+  }
+
+  tentacle::msg::Activation activation_;
+  double envelope_ = 0.0;
+  std::unique_ptr<tentacle::transport::Writer<tentacle::msg::Activation>> writer_;
+  std::unique_ptr<tentacle::transport::Reader<tentacle::msg::EmgFrame>> reader_;
+};
+
+}  // namespace
 
 int main(int argc, char** argv) {
   tentacle::app::App app("tentacle-demo-relay",
                          "Turns tentacle/emg/raw into tentacle/control/activation.");
   app.UseRealtime(65, /*has_loop=*/false);  // as the service it stands in for
-  if (auto code = app.Parse(argc, argv)) return *code;
-  try {
-    tentacle::transport::Node node(app.NodeOptions());
-    auto writer =
-        node.CreateWriter<tentacle::msg::Activation>(tentacle::transport::topic::kActivation);
-    tentacle::msg::Activation activation;
-    activation.channel_count(1);
-    activation.threshold(0.3F);
-    activation.calibrated(false);
-    double envelope = 0.0;
-    auto reader = node.CreateReader<tentacle::msg::EmgFrame>(
-        tentacle::transport::topic::kEmgRaw,
-        [&](const tentacle::msg::EmgFrame& frame, const tentacle::transport::ReceiveInfo&) {
-          // One-pole smoothing of the rectified, centred sample (time constant ~ 50 samples).
-          const double centred = static_cast<double>(frame.samples_raw()[0]) - 2048.0;
-          envelope += (std::fabs(centred) - envelope) / 50.0;
-          const float level = static_cast<float>(std::min(1.0, envelope / 320.0));
-          activation.activation()[0] = level;
-          activation.intention(level > activation.threshold());
-          activation.direction(activation.intention() ? tentacle::msg::DIRECTION_COIL
-                                                      : tentacle::msg::DIRECTION_NONE);
-          writer->Write(activation, frame.header().origin_time_ns());
-        });
-    spdlog::info("relaying on domain {}", node.domain_id());
-    while (!app.WaitFor(std::chrono::milliseconds(200))) {
-    }
-    reader.reset();
-    writer.reset();
-  } catch (const std::exception& error) {
-    spdlog::error("{}", error.what());
-    return 1;
-  }
-  return 0;
+  return tentacle::app::RunServiceWithoutConfig<Relay>(app, argc, argv, {});
 }

@@ -1,6 +1,6 @@
 # tentacle-detect: the contact detector offline over a CSV motor log (docs/detection.md).
 tentacle_cc_binary(NAME tentacle-detect SRCS detect_main.cc
-  DEPS tentacle::app tentacle::detection_settings nlohmann_json::nlohmann_json spdlog::spdlog)
+  DEPS tentacle::cli tentacle::detection_settings nlohmann_json::nlohmann_json spdlog::spdlog)
 
 # Runs the real binary as a process on logs it writes.
 tentacle_cc_test(NAME detect_tool_test SRCS test/detect_tool_test.cc

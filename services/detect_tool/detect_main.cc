@@ -19,7 +19,7 @@
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
 
-#include "tentacle/app/app.h"
+#include "tentacle/app/cli.h"
 #include "tentacle/config/text_config.h"
 #include "tentacle/detection/contact_detector.h"
 #include "tentacle/detection/contact_detector_settings.h"

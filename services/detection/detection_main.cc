@@ -8,7 +8,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "tentacle/app/app.h"
+#include "tentacle/app/service.h"
 #include "tentacle/config/detection_service.pb.h"
 #include "tentacle/config/text_config.h"
 #include "tentacle/detection/contact_detector.h"
@@ -38,6 +38,7 @@ class DetectionService {
     reader_ = node.CreateReader<msg::MotorState>(
         transport::topic::kMotorState,
         [this](const msg::MotorState& m, const transport::ReceiveInfo&) { OnMotorState(m); });
+    spdlog::info("detection running on domain {}", node.domain_id());
   }
 
  private:
@@ -112,24 +113,8 @@ int main(int argc, char** argv) {
   tentacle::app::App app("tentacle-detection", "Contact events from the motor-current slope.");
   // The slope runs in the motor state's listener (docs/realtime.md).
   app.UseRealtime(60, /*has_loop=*/false);
-  if (auto code = app.Parse(argc, argv)) return *code;
-  tentacle::config::DetectionServiceConfig config;
-  try {
-    if (!app.config_path().empty()) tentacle::config::LoadTextFile(app.config_path(), config);
-    detection::ContactDetectorConfigFromSettings(config.detector());
-  } catch (const std::exception& error) {
-    spdlog::error("{}", tentacle::config::InFile(app.config_path(), error.what()));
-    return 2;
-  }
-  try {
-    transport::Node node(app.NodeOptions());
-    DetectionService service(config, node);
-    spdlog::info("detection running on domain {}", node.domain_id());
-    while (!app.WaitFor(std::chrono::milliseconds(200))) {
-    }
-  } catch (const std::exception& error) {
-    spdlog::error("{}", error.what());
-    return 1;
-  }
-  return 0;
+  return tentacle::app::RunService<DetectionService, tentacle::config::DetectionServiceConfig>(
+      app, argc, argv, [](tentacle::config::DetectionServiceConfig& config) {
+        detection::ContactDetectorConfigFromSettings(config.detector());
+      });
 }

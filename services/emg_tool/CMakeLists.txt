@@ -1,6 +1,6 @@
 # tentacle-emg: the EMG chain over a recording, offline.
 tentacle_cc_binary(NAME tentacle-emg SRCS emg_tool_main.cc
-  DEPS tentacle::app tentacle::emg tentacle::calibration tentacle::config spdlog::spdlog)
+  DEPS tentacle::cli tentacle::emg tentacle::calibration tentacle::config spdlog::spdlog)
 
 # Runs the real binary as a process (on tests/data/biosppy-emg_1.txt and on files it writes).
 tentacle_cc_test(NAME emg_tool_test SRCS test/emg_tool_test.cc

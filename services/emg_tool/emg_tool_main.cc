@@ -21,7 +21,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "tentacle/app/app.h"
+#include "tentacle/app/cli.h"
 #include "tentacle/calibration/activation_map.h"
 #include "tentacle/config/calibration.pb.h"
 #include "tentacle/config/text_config.h"
@@ -48,9 +48,6 @@ struct Options {
   std::string calibration;
   std::string envelope;
   bool no_notch = false;
-  std::string log_level = "info";
-  bool help = false;
-  bool version = false;
 };
 
 int Fail(int code, const std::string& message) {
@@ -152,7 +149,8 @@ int main(int argc, char** argv) {
   int envelope_order = chain.envelope_lowpass_order;
   options.envelope = tentacle::emg::ToString(chain.envelope);
 
-  tentacle::app::Flags flags;
+  tentacle::app::Cli cli(kProgram, kSummary);
+  tentacle::app::Flags& flags = cli.flags();
   flags.AddString("input", "recording: CSV (value or time,value) or Simple Text Format",
                   &options.input);
   flags.AddString("output", "CSV to write, '-' for stdout", &options.output);
@@ -176,24 +174,7 @@ int main(int argc, char** argv) {
   flags.AddDouble("envelope-hz", "low-pass envelope cut-off, Hz", &chain.envelope_lowpass_hz);
   flags.AddInt("envelope-order", "low-pass envelope Butterworth order, 1..8", &envelope_order);
   flags.AddDouble("rms-window-ms", "moving-RMS envelope window, ms", &chain.envelope_rms_window_ms);
-  flags.AddString("log-level", "trace | debug | info | warn | error | off", &options.log_level);
-  flags.AddBool("help", "print this help and exit", &options.help);
-  flags.AddBool("version", "print the version and exit", &options.version);
-
-  if (std::string error = flags.Parse(argc, argv); !error.empty()) return Fail(kExitUsage, error);
-  if (options.help) {
-    std::printf("%s", flags.Usage(kProgram, kSummary).c_str());
-    return 0;
-  }
-  if (options.version) {
-    std::printf("%s %s\n", kProgram, tentacle::app::Version().c_str());
-    return 0;
-  }
-  if (spdlog::level::from_str(options.log_level) == spdlog::level::off &&
-      options.log_level != "off") {
-    return Fail(kExitUsage, "--log-level: '" + options.log_level + "' is not a log level");
-  }
-  tentacle::app::InitLogging("emg", options.log_level);
+  if (auto code = cli.Parse(argc, argv)) return *code;
   if (options.input.empty()) return Fail(kExitUsage, "--input is required (see --help)");
   const auto format = tentacle::emg::ParseRecordingFormat(options.format);
   if (!format) return Fail(kExitUsage, "--format: '" + options.format + "' is not auto|csv|stf");

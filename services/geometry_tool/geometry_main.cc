@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tentacle/app/app.h"
+#include "tentacle/app/cli.h"
 #include "tentacle/geometry/design.h"
 #include "tentacle/geometry/shape.h"
 #include "tentacle/geometry/svg.h"
@@ -64,9 +64,11 @@ nlohmann::json DesignJson(const tentacle::geometry::Design& d) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  tentacle::app::Flags flags;
+  tentacle::app::Cli cli("tentacle-geometry",
+                         "Design, segment table, shape and drawing of the tentacle.");
+  tentacle::app::Flags& flags = cli.flags();
   tentacle::geometry::DesignParams params;
-  bool json = false, csv = false, shape = false, help = false;
+  bool json = false, csv = false, shape = false;
   std::string svg_path, motor_deg = "0";
   int points = 100;
   double zone_deg = 200.0;
@@ -89,18 +91,7 @@ int main(int argc, char** argv) {
   flags.AddDouble("zone-deg", "motor rotation per haptic zone (for --svg colours), degrees",
                   &zone_deg);
   flags.AddInt("zones", "number of haptic zones", &zones);
-  flags.AddBool("help", "print this help and exit", &help);
-  const std::string error = flags.Parse(argc, argv);
-  if (!error.empty()) {
-    std::fprintf(stderr, "tentacle-geometry: %s\n", error.c_str());
-    return 2;
-  }
-  if (help) {
-    std::printf("%s", flags.Usage("tentacle-geometry",
-                                  "Design, segment table, shape and drawing of the tentacle.")
-                          .c_str());
-    return 0;
-  }
+  if (auto code = cli.Parse(argc, argv)) return *code;
   try {
     if (points < 2 || points > 100000) throw std::invalid_argument("--points must be 2..100000");
     if (!(zone_deg > 0) || zones < 1) throw std::invalid_argument("--zone-deg/--zones must be > 0");

@@ -14,8 +14,8 @@
 
 #include <spdlog/spdlog.h>
 
-#include "tentacle/app/app.h"
 #include "tentacle/app/realtime.h"
+#include "tentacle/app/service.h"
 #include "tentacle/band/driver.h"
 #include "tentacle/config/haptics_service.pb.h"
 #include "tentacle/config/text_config.h"
@@ -210,26 +210,13 @@ int main(int argc, char** argv) {
   app.flags().AddString("device", "serial port of the device (overrides the config's device)",
                         &device);
   app.UseRealtime(55, /*has_loop=*/true);  // docs/realtime.md
-  if (auto code = app.Parse(argc, argv)) return *code;
-  tentacle::config::HapticsServiceConfig config;
-  try {
-    if (!app.config_path().empty()) tentacle::config::LoadTextFile(app.config_path(), config);
-    if (!device.empty()) config.set_device(device);
-    tentacle::haptics::ZonesConfigFromSettings(config.zones());
-    tentacle::config::RequireInRange(config.update_rate_hz(), "update_rate_hz", 0, 1000);
-    tentacle::config::RequireInRange(config.reconnect_period_s(), "reconnect_period_s", 0, 3600);
-    tentacle::config::RequireInRange(config.motor_timeout_s(), "motor_timeout_s", 0, 60);
-  } catch (const std::exception& error) {
-    spdlog::error("{}", tentacle::config::InFile(app.config_path(), error.what()));
-    return 2;
-  }
-  try {
-    transport::Node node(app.NodeOptions());
-    HapticsService service(app, config, node);
-    service.Run();
-  } catch (const std::exception& error) {
-    spdlog::error("{}", error.what());
-    return 1;
-  }
-  return 0;
+  return tentacle::app::RunService<HapticsService, tentacle::config::HapticsServiceConfig>(
+      app, argc, argv, [&](tentacle::config::HapticsServiceConfig& config) {
+        if (!device.empty()) config.set_device(device);
+        tentacle::haptics::ZonesConfigFromSettings(config.zones());
+        tentacle::config::RequireInRange(config.update_rate_hz(), "update_rate_hz", 0, 1000);
+        tentacle::config::RequireInRange(config.reconnect_period_s(), "reconnect_period_s", 0,
+                                         3600);
+        tentacle::config::RequireInRange(config.motor_timeout_s(), "motor_timeout_s", 0, 60);
+      });
 }

@@ -9,8 +9,8 @@
 
 #include <spdlog/spdlog.h>
 
-#include "tentacle/app/app.h"
 #include "tentacle/app/realtime.h"
+#include "tentacle/app/service.h"
 #include "tentacle/board/board_reader.h"
 #include "tentacle/config/sensing_service.pb.h"
 #include "tentacle/config/text_config.h"
@@ -154,24 +154,11 @@ int main(int argc, char** argv) {
   app.flags().AddString("device", "serial port of the device (overrides the config's device)",
                         &device);
   app.UseRealtime(70, /*has_loop=*/true);  // docs/realtime.md
-  if (auto code = app.Parse(argc, argv)) return *code;
-  tentacle::config::SensingServiceConfig config;
-  try {
-    if (!app.config_path().empty()) tentacle::config::LoadTextFile(app.config_path(), config);
-    if (!device.empty()) config.set_device(device);
-    ChainConfig(config.chain(), config.sample_rate_hz());
-    tentacle::config::RequireInRange(config.reconnect_period_s(), "reconnect_period_s", 0, 3600);
-  } catch (const std::exception& error) {
-    spdlog::error("{}", tentacle::config::InFile(app.config_path(), error.what()));
-    return 2;
-  }
-  try {
-    transport::Node node(app.NodeOptions());
-    SensingService service(app, config, node);
-    service.Run();
-  } catch (const std::exception& error) {
-    spdlog::error("{}", error.what());
-    return 1;
-  }
-  return 0;
+  return tentacle::app::RunService<SensingService, tentacle::config::SensingServiceConfig>(
+      app, argc, argv, [&](tentacle::config::SensingServiceConfig& config) {
+        if (!device.empty()) config.set_device(device);
+        ChainConfig(config.chain(), config.sample_rate_hz());
+        tentacle::config::RequireInRange(config.reconnect_period_s(), "reconnect_period_s", 0,
+                                         3600);
+      });
 }

@@ -1,7 +1,7 @@
 # tentacle-sim-band: the tactor band on a pty, with a CSV log of every tactor event
 # (docs/tactor-band.md).
 tentacle_cc_binary(NAME tentacle-sim-band SRCS sim_band_main.cc tactor_log.cc
-  DEPS tentacle::band tentacle::serial tentacle::app nlohmann_json::nlohmann_json spdlog::spdlog)
+  DEPS tentacle::band tentacle::serial tentacle::cli nlohmann_json::nlohmann_json spdlog::spdlog)
 
 # The simulator as a process, and the host driver against it.
 tentacle_cc_test(NAME sim_band_test SRCS test/sim_band_test.cc

@@ -26,7 +26,7 @@
 
 #include "band_device.h"
 #include "tactor_log.h"
-#include "tentacle/app/app.h"
+#include "tentacle/app/cli.h"
 #include "tentacle/band/protocol.h"
 #include "tentacle/serial/pty.h"
 #include "tentacle/serial/serial_port.h"
@@ -79,10 +79,10 @@ int main(int argc, char** argv) {
   std::string log_path;
   int heartbeat_timeout_ms = tentacle::band::kDefaultHeartbeatTimeoutMs;
   int tactors = 3;
-  std::string log_level = "info";
-  bool help = false;
-
-  tentacle::app::Flags flags;
+  tentacle::app::Cli cli(kProgram,
+                         "A tactor band on a pty: answers the band protocol (docs/tactor-band.md) "
+                         "and logs every tactor's on and off times as CSV.");
+  tentacle::app::Flags& flags = cli.flags();
   flags.AddString("link", "symlink to create for the pty, the path the driver opens", &link);
   flags.AddString("log",
                   "CSV of tactor events to write (t_s,tactor,event,intensity,cause); "
@@ -92,19 +92,7 @@ int main(int argc, char** argv) {
                "all tactors off after this long without a valid command, ms (1..60000)",
                &heartbeat_timeout_ms);
   flags.AddInt("tactors", "tactors of the band, 1..8", &tactors);
-  flags.AddString("log-level", "trace | debug | info | warn | error | off", &log_level);
-  flags.AddBool("help", "print this help and exit", &help);
-  const std::string error = flags.Parse(argc, argv);
-  if (!error.empty()) return Fail(kExitUsage, error);
-  if (help) {
-    std::printf("%s", flags
-                          .Usage(kProgram,
-                                 "A tactor band on a pty: answers the band protocol "
-                                 "(docs/tactor-band.md) and logs every tactor's on "
-                                 "and off times as CSV.")
-                          .c_str());
-    return 0;
-  }
+  if (auto code = cli.Parse(argc, argv)) return *code;
   if (tactors < 1 || tactors > static_cast<int>(tentacle::band::kMaxTactors)) {
     return Fail(kExitUsage, "--tactors: " + std::to_string(tactors) + " is not in 1..8");
   }
@@ -113,10 +101,6 @@ int main(int argc, char** argv) {
                                 " is not in 1..60000");
   }
   if (link.empty()) return Fail(kExitUsage, "--link: a path is needed");
-  if (spdlog::level::from_str(log_level) == spdlog::level::off && log_level != "off") {
-    return Fail(kExitUsage, "--log-level: '" + log_level + "' is not a log level");
-  }
-  tentacle::app::InitLogging("sim-band", log_level);
 
   // SIGINT/SIGTERM arrive on a descriptor in the poll loop: no handler interrupts the band logic,
   // and the shutdown rows are written by the loop itself.

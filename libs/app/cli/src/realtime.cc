@@ -14,7 +14,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "tentacle/app/app.h"
+#include "tentacle/app/flags.h"
 #include "tentacle/serial/latency_timer.h"
 
 namespace tentacle::app {

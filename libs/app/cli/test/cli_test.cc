@@ -1,13 +1,20 @@
-// Unit tests of the shared command-line parser.
+// Unit tests of the middleware-free command line: the parser, Cli, the stop request, real time.
 #include <gtest/gtest.h>
 #include <pthread.h>
 #include <sched.h>
 
+#include <chrono>
 #include <cstdlib>
+#include <string>
 #include <thread>
+#include <vector>
 
-#include "tentacle/app/app.h"
+#include <spdlog/spdlog.h>
+
+#include "tentacle/app/cli.h"
+#include "tentacle/app/flags.h"
 #include "tentacle/app/realtime.h"
+#include "tentacle/app/stop_signal.h"
 
 namespace tentacle::app {
 namespace {
@@ -69,6 +76,71 @@ TEST(Flags, UsageListsEveryFlagWithDefault) {
   std::string usage = flags.Usage("prog", "Does things.");
   EXPECT_NE(usage.find("--count N"), std::string::npos);
   EXPECT_NE(usage.find("(default: 3)"), std::string::npos);
+}
+
+int ParseCli(Cli& cli, std::vector<std::string> args) {
+  args.insert(args.begin(), cli.program());
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  return cli.Parse(static_cast<int>(argv.size()), argv.data()).value_or(-1);
+}
+
+TEST(Cli, HelpAndVersionWithoutAnyMiddlewareFlag) {
+  Cli cli("tentacle-test-tool", "A tool.");
+  std::string input;
+  cli.flags().AddString("input", "file to read", &input);
+  ::testing::internal::CaptureStdout();
+  EXPECT_EQ(ParseCli(cli, {"--help"}), 0);
+  const std::string usage = ::testing::internal::GetCapturedStdout();
+  EXPECT_NE(usage.find("Usage: tentacle-test-tool [flags]"), std::string::npos) << usage;
+  for (const char* flag : {"--input", "--log-level", "--help", "--version"}) {
+    EXPECT_NE(usage.find(flag), std::string::npos) << flag << " missing from\n" << usage;
+  }
+  for (const char* flag : {"--domain", "--transport", "--config"}) {
+    EXPECT_EQ(usage.find(flag), std::string::npos) << flag << " is a service flag\n" << usage;
+  }
+  Cli version("tentacle-test-tool", "A tool.");
+  ::testing::internal::CaptureStdout();
+  EXPECT_EQ(ParseCli(version, {"--version"}), 0);
+  EXPECT_EQ(::testing::internal::GetCapturedStdout(), "tentacle-test-tool " + Version() + "\n");
+}
+
+TEST(Cli, BadFlagsAndLogLevelsAreUsageErrorsNamingThem) {
+  Cli cli("tentacle-test-tool", "A tool.");
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(ParseCli(cli, {"--bogus"}), kExitUsage);
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(),
+            "tentacle-test-tool: unknown flag '--bogus' (see --help)\n");
+  Cli level("tentacle-test-tool", "A tool.");
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(ParseCli(level, {"--log-level", "loud"}), kExitUsage);
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(),
+            "tentacle-test-tool: --log-level: 'loud' is not a log level\n");
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(level.UsageError("--input is required"), kExitUsage);
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "tentacle-test-tool: --input is required\n");
+}
+
+TEST(Cli, ParsedCommandLineSetsUpTheLogUnderTheProgramsShortName) {
+  Cli cli("tentacle-test-logged", "A tool.");
+  EXPECT_EQ(cli.name(), "test-logged");
+  EXPECT_EQ(ParseCli(cli, {"--log-level", "warn"}), -1) << "nullopt: the program runs";
+  EXPECT_EQ(spdlog::default_logger()->name(), "test-logged");
+  EXPECT_EQ(spdlog::default_logger()->level(), spdlog::level::warn);
+}
+
+TEST(StopSignal, RequestStopEndsTheWaitAtOnce) {
+  EXPECT_FALSE(StopRequested());
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_FALSE(WaitForStop(std::chrono::milliseconds(20)));
+  EXPECT_GE(std::chrono::steady_clock::now() - start, std::chrono::milliseconds(20));
+  std::thread stopper([] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    RequestStop();
+  });
+  EXPECT_TRUE(WaitForStop(std::chrono::seconds(10)));
+  stopper.join();
+  EXPECT_TRUE(StopRequested());
 }
 
 TEST(Realtime, FlagIsCheckedAndTheThreadGetsWhatWasReported) {
