@@ -1,6 +1,7 @@
 add_subdirectory(config)
 add_subdirectory(telemetry)
 add_subdirectory(transport)
+add_subdirectory(process)
 add_subdirectory(app)
 add_subdirectory(monitor)
 add_subdirectory(dsp)

@@ -2,7 +2,8 @@ add_library(tentacle_test_support STATIC process.cc monitor_stream.cc json_file.
 add_library(tentacle::test_support ALIAS tentacle_test_support)
 target_include_directories(tentacle_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(tentacle_test_support PRIVATE ${TENTACLE_WARNINGS})
-target_link_libraries(tentacle_test_support PUBLIC Threads::Threads nlohmann_json::nlohmann_json)
+target_link_libraries(tentacle_test_support PUBLIC tentacle::process Threads::Threads
+  nlohmann_json::nlohmann_json)
 target_compile_definitions(tentacle_test_support PRIVATE TENTACLE_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 
 # Counting replacements of the global operator new/delete, for the tests that prove a hot path

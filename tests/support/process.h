@@ -1,6 +1,7 @@
 // Child processes for multi-process tests: start an executable with arguments and environment,
 // read its stdout line by line with timeouts, signal it, and always end it (the destructor sends
-// SIGTERM, then SIGKILL), so no test leaves a process behind.
+// SIGTERM, then SIGKILL), so no test leaves a process behind. Built on tentacle::process::Child;
+// this adds the reader thread and the line queue the tests wait on.
 #pragma once
 
 #include <sys/types.h>
@@ -16,19 +17,22 @@
 #include <thread>
 #include <vector>
 
+#include "tentacle/process/child.h"
+
 namespace tentacle::testing {
 
 class ChildProcess {
  public:
   /// Starts `path` with `args`; `env` entries ("NAME=value") are added to the environment.
   /// stdout is captured line by line; stderr goes to `stderr_file` (or is inherited when empty).
+  /// Throws process::SpawnError when `path` cannot be run.
   ChildProcess(std::string path, std::vector<std::string> args,
                std::vector<std::string> env = {}, std::string stderr_file = "");
   ~ChildProcess();
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
 
-  pid_t pid() const { return pid_; }
+  pid_t pid() const { return child_.pid(); }
   bool Signal(int signal_number);
   /// Waits for the process to exit; returns its exit status (or 128+signal), nullopt on timeout.
   std::optional<int> Wait(std::chrono::milliseconds timeout);
@@ -47,11 +51,9 @@ class ChildProcess {
   std::vector<std::string> AllLines();
 
  private:
-  void ReadLoop(int fd);
+  void ReadLoop();
 
-  std::string path_;
-  pid_t pid_ = -1;
-  std::optional<int> status_;
+  process::Child child_;
   std::thread reader_;
   std::mutex mutex_;
   std::condition_variable cv_;

@@ -1,35 +1,33 @@
-// fork/exec supervision with one merged output pipe per child, polled from one thread.
+// Supervision with one merged output pipe per child (tentacle::process), polled from one thread.
 #include "tentacle/launch/supervisor.h"
 
-#include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <sys/prctl.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 
 #include "tentacle/config/launch.pb.h"
+#include "tentacle/process/child.h"
 
 namespace tentacle::launch {
 
 struct Supervisor::Child {
   ServiceSpec spec;
+  std::unique_ptr<process::Child> process;  // while started and not yet reaped
   pid_t pid = -1;
-  int fd = -1;
-  std::string partial;
   int restarts = 0;
   bool ready = false;
   bool finished = false;  // exited for good
-  int last_status = 0;
+  process::ExitStatus last_status;
   std::chrono::steady_clock::time_point restart_at{};
   bool restart_pending = false;
 };
@@ -101,20 +99,6 @@ Restart RestartOf(int value) {
   }
 }
 
-std::string StatusText(int status) {
-  if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) {
-    return std::string("was killed by signal ") + strsignal(WTERMSIG(status));
-  }
-  return "ended";
-}
-
-int ExitCodeOf(int status) {
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return 1;
-}
-
 }  // namespace
 
 std::vector<ServiceSpec> ResolveServices(const config::LaunchManifest& manifest,
@@ -175,59 +159,36 @@ Supervisor::Supervisor(std::vector<ServiceSpec> services,
   }
 }
 
-Supervisor::~Supervisor() {
-  StopAll();
-  for (auto& child : children_) {
-    if (child->fd >= 0) ::close(child->fd);
-  }
-}
+Supervisor::~Supervisor() { StopAll(); }
 
 void Supervisor::Log(const std::string& line) {
   sink_(std::string("launch") + std::string(name_width_ - 6, ' ') + " | " + line);
 }
 
 void Supervisor::Start(Child& child) {
-  int fds[2];
-  if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
-  const pid_t parent = getpid();
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    // Own process group: a Ctrl-C in the terminal reaches the launcher, which stops the services
-    // in order; the services die with the launcher if it is killed.
-    setpgid(0, 0);
-    prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (getppid() != parent) _exit(127);
-    dup2(fds[1], STDOUT_FILENO);
-    dup2(fds[1], STDERR_FILENO);
-    sigset_t none;
-    sigemptyset(&none);
-    sigprocmask(SIG_SETMASK, &none, nullptr);
-    for (const auto& entry : child.spec.env) putenv(const_cast<char*>(entry.c_str()));
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(child.spec.path.c_str()));
-    for (auto& arg : child.spec.args) argv.push_back(const_cast<char*>(arg.c_str()));
-    argv.push_back(nullptr);
-    execv(child.spec.path.c_str(), argv.data());
-    std::fprintf(stderr, "exec %s: %s\n", child.spec.path.c_str(), std::strerror(errno));
-    _exit(127);
-  }
-  ::close(fds[1]);
-  if (child.fd >= 0) ::close(child.fd);
-  child.fd = fds[0];
-  fcntl(child.fd, F_SETFL, O_NONBLOCK);
-  child.pid = pid;
-  child.partial.clear();
+  process::SpawnOptions options;
+  options.path = child.spec.path;
+  options.args = child.spec.args;
+  options.env = child.spec.env;
+  options.stdout_to = process::Output::kPipe;
+  options.stderr_to = process::Output::kStdout;  // one merged, prefixed stream per service
+  options.nonblocking_stdout = true;
+  // Own process group: a Ctrl-C in the terminal reaches the launcher, which stops the services
+  // in order; the services die with the launcher if it is killed.
+  options.own_process_group = true;
+  options.parent_death_signal = SIGTERM;
+  child.process = std::make_unique<process::Child>(options);
+  child.pid = child.process->pid();
   child.ready = child.spec.ready_pattern.empty();
-  Log("started " + child.spec.name + " (pid " + std::to_string(pid) + ")");
+  Log("started " + child.spec.name + " (pid " + std::to_string(child.pid) + ")");
 }
 
 void Supervisor::Pump(int timeout_ms) {
   std::vector<pollfd> fds;
   std::vector<Child*> owners;
   for (auto& child : children_) {
-    if (child->fd >= 0) {
-      fds.push_back({child->fd, POLLIN, 0});
+    if (child->process && child->process->stdout_fd() >= 0) {
+      fds.push_back({child->process->stdout_fd(), POLLIN, 0});
       owners.push_back(child.get());
     }
   }
@@ -236,37 +197,18 @@ void Supervisor::Pump(int timeout_ms) {
     return;
   }
   if (::poll(fds.data(), fds.size(), timeout_ms) <= 0) return;
-  char buffer[4096];
   for (std::size_t i = 0; i < fds.size(); ++i) {
     if ((fds[i].revents & (POLLIN | POLLHUP | POLLERR)) == 0) continue;
     Child& child = *owners[i];
-    while (true) {
-      const ssize_t n = ::read(child.fd, buffer, sizeof(buffer));
-      if (n > 0) {
-        child.partial.append(buffer, static_cast<std::size_t>(n));
-        continue;
-      }
-      if (n == 0) {
-        ::close(child.fd);
-        child.fd = -1;
-      }
-      break;
-    }
-    std::size_t start = 0;
-    for (std::size_t nl; (nl = child.partial.find('\n', start)) != std::string::npos;
-         start = nl + 1) {
-      const std::string line = child.partial.substr(start, nl - start);
-      if (!child.ready && line.find(child.spec.ready_pattern) != std::string::npos) {
+    const std::string prefix =
+        child.spec.name + std::string(name_width_ - child.spec.name.size(), ' ') + " | ";
+    const auto on_line = [&](std::string_view line) {
+      if (!child.ready && line.find(child.spec.ready_pattern) != std::string_view::npos) {
         child.ready = true;
       }
-      sink_(child.spec.name + std::string(name_width_ - child.spec.name.size(), ' ') + " | " +
-            line);
-    }
-    child.partial.erase(0, start);
-    if (child.fd < 0 && !child.partial.empty()) {
-      sink_(child.spec.name + std::string(name_width_ - child.spec.name.size(), ' ') + " | " +
-            child.partial);
-      child.partial.clear();
+      sink_(prefix + std::string(line));
+    };
+    while (child.process->ReadStdout(on_line) == process::Child::ReadResult::kLines) {
     }
   }
 }
@@ -274,12 +216,12 @@ void Supervisor::Pump(int timeout_ms) {
 void Supervisor::Reap() {
   for (auto& child : children_) {
     if (child->pid <= 0) continue;
-    int status = 0;
-    if (waitpid(child->pid, &status, WNOHANG) != child->pid) continue;
+    const auto status = child->process->Poll();
+    if (!status) continue;
     Pump(0);  // collect its last words
     child->pid = -1;
-    child->last_status = status;
-    const bool failed = !(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    child->last_status = *status;
+    const bool failed = !status->success();
     const bool may_restart =
         !child->spec.session && child->restarts < child->spec.max_restarts &&
         (child->spec.restart == Restart::kAlways ||
@@ -290,11 +232,11 @@ void Supervisor::Reap() {
       child->restart_at = std::chrono::steady_clock::now() +
                           std::chrono::milliseconds(
                               static_cast<int>(child->spec.restart_delay_s * 1000));
-      Log(child->spec.name + " " + StatusText(status) + "; restarting (" +
+      Log(child->spec.name + " " + status->Text() + "; restarting (" +
           std::to_string(child->restarts) + "/" + std::to_string(child->spec.max_restarts) + ")");
     } else {
       child->finished = true;
-      Log(child->spec.name + " " + StatusText(status));
+      Log(child->spec.name + " " + status->Text());
     }
   }
 }
@@ -304,24 +246,23 @@ void Supervisor::StopAll() {
   for (auto it = children_.rbegin(); it != children_.rend(); ++it) {
     Child& child = **it;
     if (child.pid <= 0) continue;
-    kill(child.pid, SIGCONT);
-    kill(child.pid, SIGTERM);
+    child.process->Signal(SIGCONT);  // a stopped process cannot act on SIGTERM
+    child.process->Signal(SIGTERM);
     const auto deadline = std::chrono::steady_clock::now() +
                           std::chrono::milliseconds(static_cast<int>(child.spec.stop_timeout_s *
                                                                      1000));
-    int status = 0;
-    while (waitpid(child.pid, &status, WNOHANG) != child.pid) {
+    std::optional<process::ExitStatus> status;
+    while (!(status = child.process->Poll())) {
       if (std::chrono::steady_clock::now() >= deadline) {
         Log(child.spec.name + " did not stop within " +
             std::to_string(child.spec.stop_timeout_s) + " s; killing it");
-        kill(child.pid, SIGKILL);
-        waitpid(child.pid, &status, 0);
+        status = child.process->Stop(std::chrono::milliseconds(0));
         break;
       }
       Pump(20);
     }
     Pump(0);
-    Log("stopped " + child.spec.name + " (" + StatusText(status) + ")");
+    Log("stopped " + child.spec.name + " (" + status->Text() + ")");
     child.pid = -1;
     child.finished = true;
   }
@@ -372,13 +313,12 @@ Outcome Supervisor::Run(const std::function<bool()>& stop_requested) {
         Start(*child);
       }
       if (child->finished && child->spec.session) {
-        outcome.exit_code = ExitCodeOf(child->last_status);
-        outcome.reason = "session " + child->spec.name + " " + StatusText(child->last_status);
+        outcome.exit_code = child->last_status.ShellCode();
+        outcome.reason = "session " + child->spec.name + " " + child->last_status.Text();
         done = true;
       } else if (child->finished && child->spec.essential) {
         outcome.exit_code = 1;
-        outcome.reason = "essential service " + child->spec.name + " " +
-                         StatusText(child->last_status);
+        outcome.reason = "essential service " + child->spec.name + " " + child->last_status.Text();
         done = true;
       }
     }
