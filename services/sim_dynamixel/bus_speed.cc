@@ -4,11 +4,7 @@
 // baud rate and Return Delay Time it starts tentacle-sim-dynamixel on its own pty, configures
 // the pair through the driver, runs warm-up cycles, then times every cycle: cycles per second
 // sustained, mean, p50, p99 and the worst cycle, against the bytes' own time on the wire.
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
+#include <stdlib.h>
 
 #include <algorithm>
 #include <array>
@@ -22,13 +18,12 @@
 #include <thread>
 #include <vector>
 
-#include "tentacle/app/app.h"
+#include "tentacle/app/cli.h"
 #include "tentacle/dynamixel/bus.h"
 #include "tentacle/dynamixel/control_table.h"
 #include "tentacle/dynamixel/xm430_driver.h"
+#include "tentacle/process/child.h"
 #include "tentacle/serial/serial_port.h"
-
-extern char** environ;
 
 namespace tentacle::sim_dynamixel {
 namespace {
@@ -61,42 +56,30 @@ std::vector<int> ParseList(const std::string& text) {
   return values;
 }
 
+// The simulator on its own pty for one configuration; stopped (SIGTERM, then SIGKILL) and reaped
+// when the configuration is measured.
 class Simulator {
  public:
-  Simulator(const std::string& binary, const std::string& link, int baud) {
-    const std::string baud_text = std::to_string(baud);
-    std::vector<std::string> args = {binary,    "--link",      link,  "--baud",
-                                     baud_text, "--log-level", "warn"};
-    std::vector<char*> argv;
-    for (auto& arg : args) argv.push_back(arg.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-    const int error = posix_spawn(&pid_, binary.c_str(), &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (error != 0) throw std::runtime_error("cannot start " + binary);
+  Simulator(const std::string& binary, const std::string& link, int baud)
+      : child_([&] {
+          process::SpawnOptions options;
+          options.path = binary;
+          options.args = {"--link", link, "--baud", std::to_string(baud), "--log-level", "warn"};
+          options.stdout_to = process::Output::kNull;
+          return options;
+        }()) {
     const auto deadline = Clock::now() + std::chrono::seconds(10);
     while (!std::filesystem::exists(link)) {
       if (Clock::now() > deadline) throw std::runtime_error("the simulator made no " + link);
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
   }
-  ~Simulator() {
-    if (pid_ <= 0) return;
-    ::kill(pid_, SIGTERM);
-    for (int i = 0; i < 300; ++i) {
-      if (::waitpid(pid_, nullptr, WNOHANG) == pid_) return;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    ::kill(pid_, SIGKILL);
-    ::waitpid(pid_, nullptr, 0);
-  }
+  ~Simulator() { child_.Stop(std::chrono::milliseconds(3000)); }
   Simulator(const Simulator&) = delete;
   Simulator& operator=(const Simulator&) = delete;
 
  private:
-  pid_t pid_ = -1;
+  process::Child child_;
 };
 
 Row Measure(const std::string& binary, int baud, int return_delay, bool fast, int warmup,
@@ -162,8 +145,9 @@ int Main(int argc, char** argv) {
   int cycles = 3000;
   int warmup = 200;
   bool fast = false;
-  bool help = false;
-  app::Flags flags;
+  app::Cli cli("tentacle-bench-bus",
+               "Bus cycles per second of Xm430Pair::Cycle against tentacle-sim-dynamixel.");
+  app::Flags& flags = cli.flags();
   flags.AddString("sim", "tentacle-sim-dynamixel to start (default: beside this program)",
                   &simulator);
   flags.AddString("bauds", "comma-separated bus speeds, bit/s", &bauds);
@@ -172,24 +156,8 @@ int Main(int argc, char** argv) {
   flags.AddInt("cycles", "timed cycles per configuration", &cycles);
   flags.AddInt("warmup", "untimed cycles first", &warmup);
   flags.AddBool("fast", "also measure with Fast Sync Read", &fast);
-  flags.AddBool("help", "print this help and exit", &help);
-  const std::string error = flags.Parse(argc, argv);
-  if (!error.empty()) {
-    std::fprintf(stderr, "tentacle-bench-bus: %s\n", error.c_str());
-    return 2;
-  }
-  if (help) {
-    std::printf("%s", flags
-                          .Usage("tentacle-bench-bus",
-                                 "Bus cycles per second of Xm430Pair::Cycle against "
-                                 "tentacle-sim-dynamixel.")
-                          .c_str());
-    return 0;
-  }
-  if (cycles < 10 || warmup < 0) {
-    std::fprintf(stderr, "tentacle-bench-bus: --cycles must be >= 10, --warmup >= 0\n");
-    return 2;
-  }
+  if (auto code = cli.Parse(argc, argv)) return *code;
+  if (cycles < 10 || warmup < 0) return cli.UsageError("--cycles must be >= 10, --warmup >= 0");
   if (simulator.empty()) {
     simulator = (std::filesystem::read_symlink("/proc/self/exe").parent_path().parent_path() /
                  "bin" / "tentacle-sim-dynamixel")
