@@ -54,8 +54,8 @@ std::string Write(const std::string& name, const std::string& text) {
   return path;
 }
 
-int Run(const std::string& program, std::vector<std::string> args,
-        const std::function<void(SensingServiceConfig&)>& validate = {}) {
+int RunCounting(const std::string& program, std::vector<std::string> args,
+                const std::function<void(SensingServiceConfig&)>& validate = {}) {
   App app(program, "a test service");
   args.insert(args.begin(), program);
   args.insert(args.end(), {"--domain", "96", "--transport", "loopback"});
@@ -68,7 +68,7 @@ int Run(const std::string& program, std::vector<std::string> args,
 TEST(RunService, ABadFlagIsTwoAndNothingStarts) {
   g_constructed = 0;
   ::testing::internal::CaptureStderr();
-  EXPECT_EQ(Run("tentacle-test-bad-flag", {"--no-such-flag"}), kExitUsage);
+  EXPECT_EQ(RunCounting("tentacle-test-bad-flag", {"--no-such-flag"}), kExitUsage);
   const std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_NE(err.find("tentacle-test-bad-flag: unknown flag '--no-such-flag'"), std::string::npos)
       << err;
@@ -78,13 +78,13 @@ TEST(RunService, ABadFlagIsTwoAndNothingStarts) {
 TEST(RunService, HelpAndVersionAreZeroAndNothingStarts) {
   g_constructed = 0;
   ::testing::internal::CaptureStdout();
-  EXPECT_EQ(Run("tentacle-test-help", {"--help"}), 0);
+  EXPECT_EQ(RunCounting("tentacle-test-help", {"--help"}), 0);
   const std::string usage = ::testing::internal::GetCapturedStdout();
   for (const char* flag : {"--config", "--domain", "--name", "--log-level", "--version"}) {
     EXPECT_NE(usage.find(flag), std::string::npos) << flag << " missing from\n" << usage;
   }
   ::testing::internal::CaptureStdout();
-  EXPECT_EQ(Run("tentacle-test-version", {"--version"}), 0);
+  EXPECT_EQ(RunCounting("tentacle-test-version", {"--version"}), 0);
   EXPECT_EQ(::testing::internal::GetCapturedStdout(), "tentacle-test-version " + Version() + "\n");
   EXPECT_EQ(g_constructed, 0);
 }
@@ -93,7 +93,7 @@ TEST(RunService, AnUnknownFieldIsABadConfigNamingFileAndField) {
   g_constructed = 0;
   const std::string path = Write("unknown", "no_such_setting: 1\n");
   ::testing::internal::CaptureStderr();
-  EXPECT_EQ(Run("tentacle-test-unknown", {"--config", path}), kExitBadConfig);
+  EXPECT_EQ(RunCounting("tentacle-test-unknown", {"--config", path}), kExitBadConfig);
   const std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_NE(err.find(path + ":1:"), std::string::npos) << err;
   EXPECT_NE(err.find("no_such_setting"), std::string::npos) << err;
@@ -104,10 +104,11 @@ TEST(RunService, AFailedValidationIsABadConfigNamingFileAndField) {
   g_constructed = 0;
   const std::string path = Write("period", "reconnect_period_s: 0\n");
   ::testing::internal::CaptureStderr();
-  EXPECT_EQ(Run("tentacle-test-period", {"--config", path},
-                [](SensingServiceConfig& c) {
-                  config::RequireInRange(c.reconnect_period_s(), "reconnect_period_s", 0, 3600);
-                }),
+  EXPECT_EQ(RunCounting("tentacle-test-period", {"--config", path},
+                        [](SensingServiceConfig& c) {
+                          config::RequireInRange(c.reconnect_period_s(), "reconnect_period_s", 0,
+                                                 3600);
+                        }),
             kExitBadConfig);
   const std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_NE(err.find(path + ": reconnect_period_s: 0 is outside (0, 3600]"), std::string::npos)
@@ -131,7 +132,7 @@ TEST(RunService, ImpossibleFlagsAreTwoBeforeTheNode) {
 TEST(RunService, RunsOnANodeAndStopsCleanlyOrFailsWithOne) {
   g_constructed = 0;
   const std::string path = Write("good", "reconnect_period_s: 2.5\n");
-  EXPECT_EQ(Run("tentacle-test-good", {"--config", path}), 0);
+  EXPECT_EQ(RunCounting("tentacle-test-good", {"--config", path}), 0);
   EXPECT_EQ(g_constructed, 1);
   EXPECT_DOUBLE_EQ(g_reconnect_period_s, 2.5);
 

@@ -39,14 +39,18 @@ TEST(PlantTraceRun, TheGraspScenarioGivesThePapersLawAndAContact) {
       EXPECT_EQ(r.goal_rad_s, 0.0) << "the calibration's MVC moves nothing, t = " << r.t_s;
     }
     EXPECT_LE(std::fabs(r.goal_rad_s), options.max_velocity_rad_s + 1e-6);
-    if (r.motor_deg >= options.travel_limit_deg) EXPECT_LE(r.goal_rad_s, 0.0);
+    if (r.motor_deg >= options.travel_limit_deg) {
+      EXPECT_LE(r.goal_rad_s, 0.0);
+    }
     // "coil" holds 0.45 from t = 9 s to 14 s: (0.45 - 0.3) / 0.7 of the limit.
     if (r.t_s > 9.01 && r.t_s < 13.99) {
       EXPECT_NEAR(r.goal_rad_s, 7.9 * 0.15 / 0.7, 1e-5) << r.t_s;
       coiled = true;
     }
     // The flick (0.7 for 0.15 s from t = 19 s) toggles the direction; it does not move.
-    if (r.t_s > 19.0 && r.t_s < 19.15) EXPECT_EQ(r.goal_rad_s, 0.0) << r.t_s;
+    if (r.t_s > 19.0 && r.t_s < 19.15) {
+      EXPECT_EQ(r.goal_rad_s, 0.0) << r.t_s;
+    }
     if (r.goal_rad_s < 0.0) uncoiled = true;
   }
   EXPECT_TRUE(coiled);
@@ -75,8 +79,20 @@ TEST(PlantTraceRun, TheTravelLimitStopsCoilingWithoutAnObject) {
   scenario.set_calibration_mvc_s(0);
   const Trace trace = RunOf(scenario);
   EXPECT_FALSE(std::isfinite(trace.contact_s));
-  EXPECT_NEAR(trace.rows.back().motor_deg, 600.0, 10.0);
-  EXPECT_EQ(trace.rows.back().goal_rad_s, 0.0);
+  // Held at the limit (the goal toggles off and on as the cables let the motor dither around
+  // it) instead of running on for the 20 s, 9000 degrees the activation asks for.
+  double goal_sum = 0.0;
+  int late_rows = 0;
+  for (const auto& r : trace.rows) {
+    EXPECT_LT(r.motor_deg, 630.0) << r.t_s;
+    if (r.t_s > 10.0) {
+      goal_sum += r.goal_rad_s;
+      ++late_rows;
+    }
+  }
+  ASSERT_GT(late_rows, 0);
+  EXPECT_LT(goal_sum / late_rows, 0.5 * 7.9);
+  EXPECT_GT(trace.rows.back().motor_deg, 590.0);
   EXPECT_NEAR(trace.rows.front().goal_rad_s, 7.9, 1e-5) << "full speed at activation 1";
 }
 
