@@ -22,7 +22,18 @@ foreach(name ${TENTACLE_IDL})
   list(APPEND gen_srcs ${gen_dir}/${name}.cxx ${gen_dir}/${name}PubSubTypes.cxx)
 endforeach()
 
-add_library(tentacle_msgs STATIC ${gen_srcs})
+# The transport's MsgTraits (each topic type with its PubSubType), from the same IDL.
+set(msg_traits ${gen_dir}/tentacle/transport/msg_traits.h)
+file(MAKE_DIRECTORY ${gen_dir}/tentacle/transport)
+add_custom_command(
+  OUTPUT ${msg_traits}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${msg_traits} "-DIDL_FILES=${all_idl}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/GenerateMsgTraits.cmake
+  DEPENDS ${all_idl} ${PROJECT_SOURCE_DIR}/cmake/GenerateMsgTraits.cmake
+  COMMENT "msg_traits.h from ${TENTACLE_IDL}"
+  VERBATIM)
+
+add_library(tentacle_msgs STATIC ${gen_srcs} ${msg_traits})
 add_library(tentacle::msgs ALIAS tentacle_msgs)
 target_include_directories(tentacle_msgs SYSTEM PUBLIC ${gen_dir})
 target_link_libraries(tentacle_msgs PUBLIC fastcdr fastrtps)
