@@ -19,7 +19,7 @@
 
 #include "process.h"
 #include "tentacle/transport/clock.h"
-#include "tentacle/transport/writer.h"
+#include "tentacle/transport/node.h"
 
 namespace tentacle::testing {
 namespace {

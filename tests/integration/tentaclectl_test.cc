@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "process.h"
-#include "tentacle/transport/writer.h"
+#include "tentacle/transport/node.h"
 
 namespace tentacle::testing {
 namespace {

@@ -2,7 +2,7 @@
 // deadline. Its own binary: XML profiles are process-wide.
 #include <gtest/gtest.h>
 
-#include "tentacle/transport/writer.h"
+#include "tentacle/transport/node.h"
 
 namespace tentacle::transport {
 namespace {

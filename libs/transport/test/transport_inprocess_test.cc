@@ -10,7 +10,7 @@
 #include <thread>
 
 #include "tentacle/transport/clock.h"
-#include "tentacle/transport/writer.h"
+#include "tentacle/transport/node.h"
 
 namespace tentacle::transport {
 namespace {

@@ -10,18 +10,16 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
-#include <mutex>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "tentacle/telemetry/endpoint_stats.h"
+#include "tentacle/transport/domain.h"
+#include "tentacle/transport/endpoint.h"
+#include "tentacle/transport/msg_traits.h"  // generated from idl/ at build time
 #include "tentacle/transport/qos_table.h"
-
-namespace tentacle::msg {
-class Header;
-}
+#include "tentacle/transport/writer.h"
 
 namespace tentacle::transport {
 
@@ -29,24 +27,9 @@ using telemetry::EndpointRole;
 using telemetry::EndpointSnapshot;
 using telemetry::ReceiveInfo;
 
-/// Any failure to set up the transport; the message names what was wrong.
-class TransportError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-/// kLocal: shared memory for data plus UDP restricted to 127.0.0.1 (the default: one machine).
-/// kShm: shared memory only. kLoopback: UDP on 127.0.0.1 only. kUdp: UDP on every interface plus
-/// shared memory (several machines; peers usually come from an XML profile).
-enum class TransportKind { kLocal, kShm, kLoopback, kUdp };
-
-/// Parses "local", "shm", "loopback" or "udp"; throws TransportError naming the bad value.
-TransportKind ParseTransport(std::string_view name);
-std::string_view TransportName(TransportKind kind);
-
 struct NodeOptions {
-  std::string name;                ///< process name; also every sample's source_id
-  int domain_id = -1;              ///< -1: TENTACLE_DOMAIN from the environment, else 0
+  std::string name;    ///< process name; also every sample's source_id
+  int domain_id = -1;  ///< -1: TENTACLE_DOMAIN from the environment, else 0
   /// Empty: TENTACLE_TRANSPORT from the environment, else "local".
   std::string transport;
   /// Fast DDS XML profiles. Empty: FASTRTPS_DEFAULT_PROFILES_FILE from the environment, if set.
@@ -55,29 +38,11 @@ struct NodeOptions {
   std::chrono::milliseconds health_period{1000};
 };
 
-class Node;
-struct HealthReporter;
-
-namespace detail {
-
-/// Type-erased hooks the typed Writer/Reader give the core.
-struct TypeOps {
-  std::function<void*()> create;                          // new sample
-  std::function<void(void*)> destroy;                     // delete sample
-  std::function<void(void*, const void*)> copy;           // *dst = *src
-  std::function<msg::Header&(void*)> header;              // sample's header
-};
-
-class WriterCore;
-class ReaderCore;
-
-}  // namespace detail
-
 /// Options for one endpoint; by default the QoS comes from the table (or an XML profile named
 /// after the topic).
 struct EndpointOptions {
   bool use_table = true;
-  TopicQos qos;           ///< used when use_table is false
+  TopicQos qos;  ///< used when use_table is false
   bool report_health = true;
 };
 
@@ -89,10 +54,9 @@ class LatencyMetric {
   virtual void Record(double latency_us) = 0;
 };
 
-template <class T>
-class Writer;
-template <class T>
-class Reader;
+namespace detail {
+class HealthReporter;
+}
 
 class Node {
  public:
@@ -105,8 +69,10 @@ class Node {
   int domain_id() const { return domain_id_; }
   TransportKind transport() const { return transport_; }
 
+  /// A writer of `topic`; T is any IDL type with a Header (msg_traits.h lists them).
   template <class T>
   std::unique_ptr<Writer<T>> CreateWriter(std::string_view topic, EndpointOptions options = {});
+  /// A reader of `topic`; `on_data` runs on a DDS thread for every sample.
   template <class T>
   std::unique_ptr<Reader<T>> CreateReader(std::string_view topic,
                                           std::function<void(const T&, const ReceiveInfo&)> on_data,
@@ -124,9 +90,9 @@ class Node {
   LatencyMetric& Metric(const std::string& name);
   std::vector<telemetry::MetricSnapshot> MetricSnapshots();
 
-  // Implementation interface for Writer/Reader.
+  /// The participant and the endpoint registry (src/node_impl.h), shared with the endpoint
+  /// cores, which keep it alive until the last of them is destroyed.
   struct Impl;
-  Impl& impl() { return *impl_; }
 
  private:
   std::unique_ptr<detail::WriterCore> MakeWriterCore(std::string_view topic,
@@ -137,14 +103,36 @@ class Node {
   std::unique_ptr<detail::ReaderCore> MakeReaderCore(
       std::string_view topic, const std::string& type_name,
       std::function<void*()> make_type_support, detail::TypeOps ops,
-      std::function<void(const void*, const ReceiveInfo&)> on_data,
-      const EndpointOptions& options);
+      std::function<void(const void*, const ReceiveInfo&)> on_data, const EndpointOptions& options);
 
   std::string name_;
   int domain_id_ = 0;
   TransportKind transport_ = TransportKind::kLocal;
   std::shared_ptr<Impl> impl_;
-  std::unique_ptr<HealthReporter> reporter_;
+  std::unique_ptr<detail::HealthReporter> reporter_;
 };
+
+template <class T>
+std::unique_ptr<Writer<T>> Node::CreateWriter(std::string_view topic, EndpointOptions options) {
+  using PubSub = typename MsgTraits<T>::PubSubType;
+  auto core = MakeWriterCore(
+      topic, PubSub().getName(), [] { return static_cast<void*>(new PubSub()); },
+      detail::OpsFor<T>(), options);
+  return std::make_unique<Writer<T>>(std::move(core));
+}
+
+template <class T>
+std::unique_ptr<Reader<T>> Node::CreateReader(
+    std::string_view topic, std::function<void(const T&, const ReceiveInfo&)> on_data,
+    EndpointOptions options) {
+  using PubSub = typename MsgTraits<T>::PubSubType;
+  auto erased = [cb = std::move(on_data)](const void* sample, const ReceiveInfo& info) {
+    cb(*static_cast<const T*>(sample), info);
+  };
+  auto core = MakeReaderCore(
+      topic, PubSub().getName(), [] { return static_cast<void*>(new PubSub()); },
+      detail::OpsFor<T>(), std::move(erased), options);
+  return std::make_unique<Reader<T>>(std::move(core));
+}
 
 }  // namespace tentacle::transport

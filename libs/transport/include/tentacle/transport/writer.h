@@ -1,13 +1,13 @@
-// Typed writer: fills the common header and writes; every figure is measured by the core.
+// Typed writer and reader: thin wrappers over the measuring cores. Node::CreateWriter and
+// Node::CreateReader (node.h) make them.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 
 #include "tentacle/transport/endpoint.h"
-#include "tentacle/transport/msg_traits.h"
-#include "tentacle/transport/node.h"
 
 namespace tentacle::transport {
 
@@ -51,42 +51,5 @@ class Reader {
  private:
   std::unique_ptr<detail::ReaderCore> core_;
 };
-
-namespace detail {
-template <class T>
-TypeOps OpsFor() {
-  TypeOps ops;
-  ops.create = [] { return static_cast<void*>(new T()); };
-  ops.destroy = [](void* p) { delete static_cast<T*>(p); };
-  ops.copy = [](void* dst, const void* src) {
-    *static_cast<T*>(dst) = *static_cast<const T*>(src);
-  };
-  ops.header = [](void* p) -> msg::Header& { return static_cast<T*>(p)->header(); };
-  return ops;
-}
-}  // namespace detail
-
-template <class T>
-std::unique_ptr<Writer<T>> Node::CreateWriter(std::string_view topic, EndpointOptions options) {
-  using PubSub = typename MsgTraits<T>::PubSubType;
-  auto core = MakeWriterCore(
-      topic, PubSub().getName(), [] { return static_cast<void*>(new PubSub()); },
-      detail::OpsFor<T>(), options);
-  return std::make_unique<Writer<T>>(std::move(core));
-}
-
-template <class T>
-std::unique_ptr<Reader<T>> Node::CreateReader(
-    std::string_view topic, std::function<void(const T&, const ReceiveInfo&)> on_data,
-    EndpointOptions options) {
-  using PubSub = typename MsgTraits<T>::PubSubType;
-  auto erased = [cb = std::move(on_data)](const void* sample, const ReceiveInfo& info) {
-    cb(*static_cast<const T*>(sample), info);
-  };
-  auto core = MakeReaderCore(
-      topic, PubSub().getName(), [] { return static_cast<void*>(new PubSub()); },
-      detail::OpsFor<T>(), std::move(erased), options);
-  return std::make_unique<Reader<T>>(std::move(core));
-}
 
 }  // namespace tentacle::transport

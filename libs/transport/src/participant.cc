@@ -1,0 +1,193 @@
+// Participant setup: domain and transport resolution, Fast DDS's log, XML profiles, and the
+// transports of each TransportKind (participant.h says why they are shared).
+#include "tentacle/transport/participant.h"
+
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <mutex>
+
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
+
+#include <spdlog/spdlog.h>
+
+namespace tentacle::transport {
+
+namespace dds = eprosima::fastdds::dds;
+
+namespace {
+
+// Routes Fast DDS's own log through spdlog, so every line of a process has one format.
+class SpdlogConsumer final : public dds::LogConsumer {
+ public:
+  void Consume(const dds::Log::Entry& entry) override {
+    const char* category = entry.context.category != nullptr ? entry.context.category : "";
+    // 2.9.1 logs this as an error on the first sample of every instance of a keyed topic with a
+    // deadline (the instance is not in the history yet); deadlines work from the next sample on,
+    // and the transport counts its own misses anyway. Registering the instance first instead
+    // loses samples in 2.9.1, so the message is demoted rather than avoided.
+    if (entry.message.find("Could not set") != std::string::npos &&
+        entry.message.find("next deadline") != std::string::npos) {
+      spdlog::debug("fastdds [{}] {} (first sample of a keyed instance)", category, entry.message);
+      return;
+    }
+    switch (entry.kind) {
+      case dds::Log::Kind::Error:
+        spdlog::error("fastdds [{}] {}", category, entry.message);
+        break;
+      case dds::Log::Kind::Warning:
+        spdlog::warn("fastdds [{}] {}", category, entry.message);
+        break;
+      default:
+        spdlog::debug("fastdds [{}] {}", category, entry.message);
+        break;
+    }
+  }
+};
+
+std::string EnvOr(const char* name, const std::string& fallback) {
+  const char* value = std::getenv(name);
+  return (value != nullptr && *value != '\0') ? std::string(value) : fallback;
+}
+
+}  // namespace
+
+TransportKind ParseTransport(std::string_view name) {
+  if (name == "local") return TransportKind::kLocal;
+  if (name == "shm") return TransportKind::kShm;
+  if (name == "loopback") return TransportKind::kLoopback;
+  if (name == "udp") return TransportKind::kUdp;
+  throw TransportError("unknown transport '" + std::string(name) +
+                       "' (expected local, shm, loopback or udp)");
+}
+
+std::string_view TransportName(TransportKind kind) {
+  switch (kind) {
+    case TransportKind::kLocal:
+      return "local";
+    case TransportKind::kShm:
+      return "shm";
+    case TransportKind::kLoopback:
+      return "loopback";
+    case TransportKind::kUdp:
+      return "udp";
+  }
+  return "local";
+}
+
+int ResolveDomain(int requested) {
+  if (requested >= 0) {
+    if (requested > 232)
+      throw TransportError("domain id " + std::to_string(requested) + " is out of range 0..232");
+    return requested;
+  }
+  const std::string env = EnvOr("TENTACLE_DOMAIN", "0");
+  char* end = nullptr;
+  long value = std::strtol(env.c_str(), &end, 10);
+  if (end == env.c_str() || *end != '\0' || value < 0 || value > 232) {
+    throw TransportError("TENTACLE_DOMAIN='" + env + "' is not a domain id in 0..232");
+  }
+  return static_cast<int>(value);
+}
+
+TransportKind ResolveTransport(std::string_view requested) {
+  return ParseTransport(requested.empty() ? EnvOr("TENTACLE_TRANSPORT", "local")
+                                          : std::string(requested));
+}
+
+void RouteFastDdsLog() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    dds::Log::ClearConsumers();
+    dds::Log::RegisterConsumer(std::make_unique<SpdlogConsumer>());
+    // Fast DDS warnings (e.g. the unmatching on every shutdown) only at debug level.
+    dds::Log::SetVerbosity(spdlog::get_level() <= spdlog::level::debug ? dds::Log::Kind::Warning
+                                                                       : dds::Log::Kind::Error);
+  });
+}
+
+void LoadProfiles(const std::string& explicit_file) {
+  static std::mutex mutex;
+  static std::string loaded;
+  std::lock_guard<std::mutex> lock(mutex);
+  std::string file = explicit_file;
+  const char* env = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+  if (file.empty() && env != nullptr) file = env;
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  if (file.empty() || file == loaded) {
+    factory->load_profiles();
+    return;
+  }
+  std::ifstream probe(file);
+  if (!probe) throw TransportError("QoS profiles file '" + file + "' cannot be read");
+  // Keep Fast DDS from loading the same file again (and logging duplicates) on its own.
+  if (env != nullptr) unsetenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+  factory->load_profiles();
+  if (factory->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK) {
+    throw TransportError("QoS profiles file '" + file +
+                         "' is malformed (Fast DDS rejected it; see the log above)");
+  }
+  loaded = file;
+}
+
+void ApplyTransport(dds::DomainParticipantQos& qos, TransportKind kind) {
+  using eprosima::fastdds::rtps::SharedMemTransportDescriptor;
+  using eprosima::fastdds::rtps::UDPv4TransportDescriptor;
+  auto& transport = qos.transport();
+  auto shm = [] {
+    auto descriptor = std::make_shared<SharedMemTransportDescriptor>();
+    // The 512 KiB default recycles buffers still in use at 1 kHz with reliable history.
+    descriptor->segment_size(4 * 1024 * 1024);
+    return descriptor;
+  };
+  auto loopback_udp = [&]() {
+    auto udp = std::make_shared<UDPv4TransportDescriptor>();
+    udp->interfaceWhiteList.emplace_back("127.0.0.1");
+    // Unicast discovery to 127.0.0.1: reach up to 64 participants on this host.
+    udp->maxInitialPeersRange = 64;
+    transport.user_transports.push_back(udp);
+    eprosima::fastrtps::rtps::Locator_t peer;
+    peer.kind = LOCATOR_KIND_UDPv4;
+    eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, 127, 0, 0, 1);
+    qos.wire_protocol().builtin.initialPeersList.push_back(peer);
+  };
+  switch (kind) {
+    case TransportKind::kLocal:
+      transport.use_builtin_transports = false;
+      transport.user_transports.push_back(shm());
+      loopback_udp();
+      break;
+    case TransportKind::kShm:
+      transport.use_builtin_transports = false;
+      transport.user_transports.push_back(shm());
+      break;
+    case TransportKind::kLoopback:
+      transport.use_builtin_transports = false;
+      loopback_udp();
+      break;
+    case TransportKind::kUdp:
+      transport.use_builtin_transports = true;
+      break;
+  }
+}
+
+dds::DomainParticipantQos NodeParticipantQos(const std::string& name, TransportKind kind,
+                                             bool* transport_from_profile) {
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  dds::DomainParticipantQos qos = factory->get_default_participant_qos();
+  *transport_from_profile = true;
+  if (factory->get_participant_qos_from_profile(name, qos) != ReturnCode_t::RETCODE_OK &&
+      factory->get_participant_qos_from_profile("tentacle", qos) != ReturnCode_t::RETCODE_OK) {
+    qos = factory->get_default_participant_qos();
+    ApplyTransport(qos, kind);
+    *transport_from_profile = false;
+  }
+  qos.name(name);
+  return qos;
+}
+
+}  // namespace tentacle::transport

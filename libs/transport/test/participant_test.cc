@@ -1,0 +1,159 @@
+// Unit tests of the participant setup shared by Node and the benchmark's bare path (no
+// participant is created): domain and transport resolution, and the transports of each kind.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <memory>
+
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+
+#include "tentacle/transport/participant.h"
+
+namespace tentacle::transport {
+namespace {
+
+using eprosima::fastdds::dds::DomainParticipantQos;
+using eprosima::fastdds::rtps::SharedMemTransportDescriptor;
+using eprosima::fastdds::rtps::UDPv4TransportDescriptor;
+
+// Restores an environment variable when the test ends.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) {
+    if (const char* old = std::getenv(name)) {
+      old_ = old;
+      had_ = true;
+    }
+    if (value != nullptr) {
+      setenv(name, value, 1);
+    } else {
+      unsetenv(name);
+    }
+  }
+  ~ScopedEnv() {
+    if (had_) {
+      setenv(name_, old_.c_str(), 1);
+    } else {
+      unsetenv(name_);
+    }
+  }
+
+ private:
+  const char* name_;
+  std::string old_;
+  bool had_ = false;
+};
+
+TEST(Participant, ResolvesTheDomainFromTheRequestOrTheEnvironment) {
+  ScopedEnv env("TENTACLE_DOMAIN", "17");
+  EXPECT_EQ(ResolveDomain(5), 5);
+  EXPECT_EQ(ResolveDomain(-1), 17);
+  EXPECT_THROW(ResolveDomain(233), TransportError);
+  ScopedEnv bad("TENTACLE_DOMAIN", "seven");
+  try {
+    ResolveDomain(-1);
+    FAIL() << "a non-numeric TENTACLE_DOMAIN was accepted";
+  } catch (const TransportError& error) {
+    EXPECT_NE(std::string(error.what()).find("seven"), std::string::npos) << error.what();
+  }
+  ScopedEnv unset("TENTACLE_DOMAIN", nullptr);
+  EXPECT_EQ(ResolveDomain(-1), 0);
+}
+
+TEST(Participant, ResolvesTheTransportFromTheRequestOrTheEnvironment) {
+  ScopedEnv env("TENTACLE_TRANSPORT", "shm");
+  EXPECT_EQ(ResolveTransport("udp"), TransportKind::kUdp);
+  EXPECT_EQ(ResolveTransport(""), TransportKind::kShm);
+  ScopedEnv unset("TENTACLE_TRANSPORT", nullptr);
+  EXPECT_EQ(ResolveTransport(""), TransportKind::kLocal);
+  try {
+    ResolveTransport("tcp");
+    FAIL() << "transport 'tcp' was accepted";
+  } catch (const TransportError& error) {
+    EXPECT_NE(std::string(error.what()).find("'tcp'"), std::string::npos) << error.what();
+  }
+  for (auto kind : {TransportKind::kLocal, TransportKind::kShm, TransportKind::kLoopback,
+                    TransportKind::kUdp}) {
+    EXPECT_EQ(ParseTransport(TransportName(kind)), kind);
+  }
+}
+
+// The shared-memory and loopback-UDP descriptors of `qos`, null when absent.
+struct Transports {
+  const SharedMemTransportDescriptor* shm = nullptr;
+  const UDPv4TransportDescriptor* udp = nullptr;
+  std::size_t count = 0;
+};
+Transports Find(const DomainParticipantQos& qos) {
+  Transports found;
+  for (const auto& descriptor : qos.transport().user_transports) {
+    ++found.count;
+    if (auto* shm = dynamic_cast<const SharedMemTransportDescriptor*>(descriptor.get())) {
+      found.shm = shm;
+    }
+    if (auto* udp = dynamic_cast<const UDPv4TransportDescriptor*>(descriptor.get())) {
+      found.udp = udp;
+    }
+  }
+  return found;
+}
+
+void ExpectLoopbackUdp(const DomainParticipantQos& qos, const UDPv4TransportDescriptor* udp) {
+  ASSERT_NE(udp, nullptr);
+  ASSERT_EQ(udp->interfaceWhiteList.size(), 1u);
+  EXPECT_EQ(udp->interfaceWhiteList[0], "127.0.0.1");
+  EXPECT_EQ(udp->maxInitialPeersRange, 64u);
+  ASSERT_EQ(qos.wire_protocol().builtin.initialPeersList.size(), 1u);
+  EXPECT_EQ(qos.wire_protocol().builtin.initialPeersList.begin()->address[15], 1);
+}
+
+TEST(Participant, EachKindGetsItsTransports) {
+  {
+    DomainParticipantQos qos;
+    ApplyTransport(qos, TransportKind::kLocal);
+    const Transports found = Find(qos);
+    EXPECT_FALSE(qos.transport().use_builtin_transports);
+    EXPECT_EQ(found.count, 2u);
+    ASSERT_NE(found.shm, nullptr);
+    EXPECT_EQ(found.shm->segment_size(), 4u * 1024 * 1024);
+    ExpectLoopbackUdp(qos, found.udp);
+  }
+  {
+    DomainParticipantQos qos;
+    ApplyTransport(qos, TransportKind::kShm);
+    const Transports found = Find(qos);
+    EXPECT_FALSE(qos.transport().use_builtin_transports);
+    EXPECT_EQ(found.count, 1u);
+    ASSERT_NE(found.shm, nullptr);
+    EXPECT_EQ(found.shm->segment_size(), 4u * 1024 * 1024);
+  }
+  {
+    DomainParticipantQos qos;
+    ApplyTransport(qos, TransportKind::kLoopback);
+    const Transports found = Find(qos);
+    EXPECT_FALSE(qos.transport().use_builtin_transports);
+    EXPECT_EQ(found.count, 1u);
+    ExpectLoopbackUdp(qos, found.udp);
+  }
+  {
+    DomainParticipantQos qos;
+    ApplyTransport(qos, TransportKind::kUdp);
+    EXPECT_TRUE(qos.transport().use_builtin_transports);
+    EXPECT_EQ(Find(qos).count, 0u);
+  }
+}
+
+TEST(Participant, AMissingProfilesFileIsAnErrorNamingIt) {
+  try {
+    LoadProfiles("/nonexistent/tentacle-profiles.xml");
+    FAIL() << "a missing profiles file was accepted";
+  } catch (const TransportError& error) {
+    EXPECT_NE(std::string(error.what()).find("/nonexistent/tentacle-profiles.xml"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
+}  // namespace
+}  // namespace tentacle::transport
