@@ -99,48 +99,39 @@ Transports Find(const DomainParticipantQos& qos) {
   return found;
 }
 
-void ExpectLoopbackUdp(const DomainParticipantQos& qos, const UDPv4TransportDescriptor* udp) {
-  ASSERT_NE(udp, nullptr);
-  ASSERT_EQ(udp->interfaceWhiteList.size(), 1u);
-  EXPECT_EQ(udp->interfaceWhiteList[0], "127.0.0.1");
-  EXPECT_EQ(udp->maxInitialPeersRange, 64u);
-  ASSERT_EQ(qos.wire_protocol().builtin.initialPeersList.size(), 1u);
-  EXPECT_EQ(qos.wire_protocol().builtin.initialPeersList.begin()->address[15], 1);
-}
-
 TEST(Participant, EachKindGetsItsTransports) {
-  {
+  struct Expected {
+    TransportKind kind;
+    bool builtin;  // Fast DDS's own UDP on every interface plus shared memory
+    bool shm;      // our shared-memory transport, 4 MiB segments
+    bool udp;      // our UDP restricted to 127.0.0.1, with unicast discovery to it
+  };
+  for (const Expected& expected : {Expected{TransportKind::kLocal, false, true, true},
+                                   Expected{TransportKind::kShm, false, true, false},
+                                   Expected{TransportKind::kLoopback, false, false, true},
+                                   Expected{TransportKind::kUdp, true, false, false}}) {
+    SCOPED_TRACE(std::string(TransportName(expected.kind)));
     DomainParticipantQos qos;
-    ApplyTransport(qos, TransportKind::kLocal);
+    ApplyTransport(qos, expected.kind);
     const Transports found = Find(qos);
-    EXPECT_FALSE(qos.transport().use_builtin_transports);
-    EXPECT_EQ(found.count, 2u);
-    ASSERT_NE(found.shm, nullptr);
-    EXPECT_EQ(found.shm->segment_size(), 4u * 1024 * 1024);
-    ExpectLoopbackUdp(qos, found.udp);
-  }
-  {
-    DomainParticipantQos qos;
-    ApplyTransport(qos, TransportKind::kShm);
-    const Transports found = Find(qos);
-    EXPECT_FALSE(qos.transport().use_builtin_transports);
-    EXPECT_EQ(found.count, 1u);
-    ASSERT_NE(found.shm, nullptr);
-    EXPECT_EQ(found.shm->segment_size(), 4u * 1024 * 1024);
-  }
-  {
-    DomainParticipantQos qos;
-    ApplyTransport(qos, TransportKind::kLoopback);
-    const Transports found = Find(qos);
-    EXPECT_FALSE(qos.transport().use_builtin_transports);
-    EXPECT_EQ(found.count, 1u);
-    ExpectLoopbackUdp(qos, found.udp);
-  }
-  {
-    DomainParticipantQos qos;
-    ApplyTransport(qos, TransportKind::kUdp);
-    EXPECT_TRUE(qos.transport().use_builtin_transports);
-    EXPECT_EQ(Find(qos).count, 0u);
+    EXPECT_EQ(qos.transport().use_builtin_transports, expected.builtin);
+    EXPECT_EQ(found.count, std::size_t{expected.shm} + std::size_t{expected.udp});
+    ASSERT_EQ(found.shm != nullptr, expected.shm);
+    if (expected.shm) {
+      EXPECT_EQ(found.shm->segment_size(), 4u * 1024 * 1024);
+    }
+    ASSERT_EQ(found.udp != nullptr, expected.udp);
+    const auto& peers = qos.wire_protocol().builtin.initialPeersList;
+    if (!expected.udp) {
+      EXPECT_EQ(peers.size(), 0u);
+      continue;
+    }
+    ASSERT_EQ(found.udp->interfaceWhiteList.size(), 1u);
+    EXPECT_EQ(found.udp->interfaceWhiteList[0], "127.0.0.1");
+    EXPECT_EQ(found.udp->maxInitialPeersRange, 64u);
+    ASSERT_EQ(peers.size(), 1u);
+    EXPECT_EQ(peers.begin()->address[12], 127);
+    EXPECT_EQ(peers.begin()->address[15], 1);
   }
 }
 
