@@ -17,7 +17,8 @@
 
 #include <spdlog/spdlog.h>
 
-#include "tentacle/app/app.h"
+#include "tentacle/app/cli.h"
+#include "tentacle/app/stop_signal.h"
 #include "tentacle/app/realtime.h"
 
 namespace {
@@ -37,7 +38,7 @@ double PercentileUs(const std::vector<std::int64_t>& sorted_ns, double q) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  tentacle::app::App app(
+  tentacle::app::Cli app(
       "tentacle-bench-wakeup",
       "How late a periodic thread wakes on this machine (the floor under stream deadlines).");
   double rate_hz = 1000.0;
@@ -48,6 +49,7 @@ int main(int argc, char** argv) {
   app.flags().AddInt("fifo-priority", "SCHED_FIFO priority 1-99 (0: the default scheduler)",
                      &fifo_priority);
   if (auto code = app.Parse(argc, argv)) return *code;
+  tentacle::app::WatchStopSignals();
   if (!(rate_hz > 0 && rate_hz <= 100'000) || !(duration_s > 0 && duration_s <= 3600)) {
     spdlog::error("--rate-hz must be in (0, 100000] and --duration-s in (0, 3600]");
     return 2;
@@ -63,12 +65,12 @@ int main(int argc, char** argv) {
   std::vector<std::int64_t> lateness_ns;
   lateness_ns.reserve(count);
   std::int64_t deadline_ns = MonotonicNs() + period_ns;
-  for (std::size_t i = 0; i < count && !app.StopRequested(); ++i) {
+  for (std::size_t i = 0; i < count && !tentacle::app::StopRequested(); ++i) {
     timespec ts{};
     ts.tv_sec = static_cast<time_t>(deadline_ns / 1'000'000'000);
     ts.tv_nsec = static_cast<long>(deadline_ns % 1'000'000'000);
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR &&
-           !app.StopRequested()) {
+           !tentacle::app::StopRequested()) {
     }
     lateness_ns.push_back(MonotonicNs() - deadline_ns);
     deadline_ns += period_ns;

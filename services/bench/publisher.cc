@@ -140,11 +140,12 @@ int RunPublisher(const Config& config, const std::vector<std::string>& paths, bo
     }
     if (failure.empty()) child->Send({{"cmd", "quit"}});
     // After a failure the child only has to notice EOF on its stdin (within 100 ms).
-    const int status = child->Finish(failure.empty() ? std::chrono::milliseconds(kReapTimeout)
-                                                     : std::chrono::milliseconds(1000));
+    const process::ExitStatus status =
+        child->Finish(failure.empty() ? std::chrono::milliseconds(kReapTimeout)
+                                      : std::chrono::milliseconds(1000));
     watchdog.Cancel();
-    if (failure.empty() && !(status >= 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
-      failure = "subscriber process failed (" + DescribeStatus(status) + ")";
+    if (failure.empty() && !status.success()) {
+      failure = "subscriber process failed (" + status.Text() + ")";
       spdlog::error("{}", failure);
     }
   }

@@ -68,7 +68,7 @@ json AwaitEvent(ChildProcess& child, const std::string& want, Clock::time_point 
 void SendOrThrow(ChildProcess& child, const json& command) {
   if (child.Send(command)) return;
   if (child.Exited()) {
-    throw BenchError("the subscriber process ended (" + DescribeStatus(child.status()) + ")");
+    throw BenchError("the subscriber process ended (" + child.StatusText() + ")");
   }
   throw BenchError("cannot reach the subscriber process");
 }
@@ -117,7 +117,7 @@ json RunRound(const std::vector<std::string>& round, std::chrono::nanoseconds sl
     pacer.Wait();
     if (app.StopRequested()) throw BenchError("interrupted");
     if (++ticks % 100 == 0 && child.Exited()) {
-      throw BenchError("the subscriber process ended (" + DescribeStatus(child.status()) + ")");
+      throw BenchError("the subscriber process ended (" + child.StatusText() + ")");
     }
   };
   auto warm_up = [&](PublisherStream& stream, long long count) {

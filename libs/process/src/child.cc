@@ -89,21 +89,24 @@ Child::Child(const SpawnOptions& options) {
   const bool to_file = options.stderr_to == Output::kFile && !options.stderr_file.empty();
 
   int out[2] = {-1, -1};
+  int in[2] = {-1, -1};
   int error_pipe[2];
   if (pipe2(error_pipe, O_CLOEXEC) != 0) {
     throw SpawnError("cannot run " + options.path + ": pipe2: " + std::strerror(errno));
   }
-  if (options.stdout_to == Output::kPipe && pipe2(out, O_CLOEXEC) != 0) {
+  if ((options.stdout_to == Output::kPipe && pipe2(out, O_CLOEXEC) != 0) ||
+      (options.stdin_pipe && pipe2(in, O_CLOEXEC) != 0)) {
     const int error = errno;
-    ::close(error_pipe[0]);
-    ::close(error_pipe[1]);
+    for (int fd : {error_pipe[0], error_pipe[1], out[0], out[1]}) {
+      if (fd >= 0) ::close(fd);
+    }
     throw SpawnError("cannot run " + options.path + ": pipe2: " + std::strerror(error));
   }
   const pid_t parent = getpid();
   pid_ = fork();
   if (pid_ < 0) {
     const int error = errno;
-    for (int fd : {error_pipe[0], error_pipe[1], out[0], out[1]}) {
+    for (int fd : {error_pipe[0], error_pipe[1], out[0], out[1], in[0], in[1]}) {
       if (fd >= 0) ::close(fd);
     }
     throw SpawnError("cannot run " + options.path + ": fork: " + std::strerror(error));
@@ -115,6 +118,7 @@ Child::Child(const SpawnOptions& options) {
       if (getppid() != parent) _exit(127);  // the parent died before the prctl
     }
     if (options.stdout_to == Output::kPipe && dup2(out[1], STDOUT_FILENO) < 0) Fail(error_pipe[1]);
+    if (options.stdin_pipe && dup2(in[0], STDIN_FILENO) < 0) Fail(error_pipe[1]);
     if (options.stdout_to == Output::kNull || options.stderr_to == Output::kNull) {
       const int null_fd = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
       if (null_fd < 0) Fail(error_pipe[1]);
@@ -137,7 +141,9 @@ Child::Child(const SpawnOptions& options) {
   }
   ::close(error_pipe[1]);
   if (out[1] >= 0) ::close(out[1]);
+  if (in[0] >= 0) ::close(in[0]);
   stdout_fd_ = out[0];
+  stdin_fd_ = in[1];
   int child_errno = 0;
   ssize_t n;
   do {
@@ -152,6 +158,7 @@ Child::Child(const SpawnOptions& options) {
     pid_ = -1;
     if (stdout_fd_ >= 0) ::close(stdout_fd_);
     stdout_fd_ = -1;
+    CloseStdin();
     throw SpawnError("cannot run " + options.path + ": " + std::strerror(child_errno));
   }
   if (stdout_fd_ >= 0 && options.nonblocking_stdout) {
@@ -160,8 +167,14 @@ Child::Child(const SpawnOptions& options) {
 }
 
 Child::~Child() {
+  CloseStdin();
   if (pid_ > 0 && !status_) Stop(std::chrono::milliseconds(3000));
   if (stdout_fd_ >= 0) ::close(stdout_fd_);
+}
+
+void Child::CloseStdin() {
+  if (stdin_fd_ >= 0) ::close(stdin_fd_);
+  stdin_fd_ = -1;
 }
 
 Child::ReadResult Child::ReadStdout(const LineSplitter::LineCallback& on_line) {

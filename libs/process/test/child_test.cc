@@ -152,6 +152,25 @@ TEST(Child, StdoutLinesIncludingAnUnterminatedLastOne) {
   ASSERT_TRUE(child.Wait(milliseconds(5000)).has_value());
 }
 
+TEST(Child, StdinPipeCarriesLinesAndItsCloseIsEndOfFile) {
+  // `cat` echoes what it reads and ends only at end of file: its exit proves CloseStdin.
+  SpawnOptions options = Shell("cat; echo done");
+  options.stdin_pipe = true;
+  options.stdout_to = Output::kPipe;
+  Child child(options);
+  ASSERT_GE(child.stdin_fd(), 0);
+  const std::string text = "ping\n";
+  ASSERT_EQ(::write(child.stdin_fd(), text.data(), text.size()),
+            static_cast<ssize_t>(text.size()));
+  EXPECT_FALSE(child.Wait(milliseconds(200)).has_value());  // still reading
+  child.CloseStdin();
+  EXPECT_EQ(child.stdin_fd(), -1);
+  EXPECT_EQ(ReadAll(child), (std::vector<std::string>{"ping", "done"}));
+  const auto status = child.Wait(milliseconds(5000));
+  ASSERT_TRUE(status.has_value());
+  EXPECT_TRUE(status->success());
+}
+
 TEST(Child, StderrIntoTheStdoutPipeOrAFileOrNowhere) {
   SpawnOptions merged = Shell("echo out; echo err >&2");
   merged.stdout_to = Output::kPipe;

@@ -52,6 +52,9 @@ struct SpawnOptions {
   Output stdout_to = Output::kInherit;
   Output stderr_to = Output::kInherit;
   std::string stderr_file;  ///< for stderr_to == kFile; an empty name inherits
+  /// The child's stdin is a pipe the parent writes (Child::stdin_fd, CloseStdin); otherwise
+  /// it is inherited.
+  bool stdin_pipe = false;
   /// The stdout pipe does not block (for a parent that polls several children).
   bool nonblocking_stdout = false;
   /// The child leads its own process group (a Ctrl-C in the terminal reaches only the parent).
@@ -91,6 +94,10 @@ class Child {
   pid_t pid() const { return pid_; }
   /// Read end of the stdout pipe (-1 without one, or after its end was read).
   int stdout_fd() const { return stdout_fd_; }
+  /// Write end of the stdin pipe (-1 without one, or after CloseStdin).
+  int stdin_fd() const { return stdin_fd_; }
+  /// Closes the stdin pipe: the child reads end of file (a polite "we are done").
+  void CloseStdin();
 
   enum class ReadResult { kLines, kNothing, kEnd };
   /// One read() of the stdout pipe: complete lines go to `on_line`. kNothing: no data now (a
@@ -114,6 +121,7 @@ class Child {
  private:
   pid_t pid_ = -1;
   int stdout_fd_ = -1;
+  int stdin_fd_ = -1;
   LineSplitter stdout_lines_;
   std::optional<ExitStatus> status_;
 };
