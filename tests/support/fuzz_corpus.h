@@ -17,9 +17,9 @@
 namespace tentacle::testing {
 
 struct CorpusInput {
-  std::string kind;        ///< valid, mutated, refused, garbage, ...
-  std::string bytes;       ///< the first two bytes steer the fuzz entry; the rest is the stream
-  std::size_t units = 0;   ///< valid inputs: the frames or packets they hold
+  std::string kind;       ///< valid, mutated, refused, garbage, ...
+  std::string bytes;      ///< the first two bytes steer the fuzz entry; the rest is the stream
+  std::size_t units = 0;  ///< valid inputs: the frames or packets they hold
 };
 
 /// One to four edits after the two steering bytes: a bit flipped, the rest cut off, a byte

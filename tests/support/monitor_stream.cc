@@ -6,8 +6,8 @@ namespace tentacle::testing {
 
 using nlohmann::json;
 
-const json* FindEndpoint(const json& snapshot, const std::string& process,
-                         const std::string& topic, const std::string& role) {
+const json* FindEndpoint(const json& snapshot, const std::string& process, const std::string& topic,
+                         const std::string& role) {
   const json* p = FindProcess(snapshot, process);
   if (p == nullptr || !p->contains("endpoints")) return nullptr;
   for (const auto& e : (*p)["endpoints"]) {

@@ -26,8 +26,8 @@ class ChildProcess {
   /// Starts `path` with `args`; `env` entries ("NAME=value") are added to the environment.
   /// stdout is captured line by line; stderr goes to `stderr_file` (or is inherited when empty).
   /// Throws process::SpawnError when `path` cannot be run.
-  ChildProcess(std::string path, std::vector<std::string> args,
-               std::vector<std::string> env = {}, std::string stderr_file = "");
+  ChildProcess(std::string path, std::vector<std::string> args, std::vector<std::string> env = {},
+               std::string stderr_file = "");
   ~ChildProcess();
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;

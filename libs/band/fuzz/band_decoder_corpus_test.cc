@@ -107,8 +107,8 @@ std::vector<Input> MakeCorpus() {
 }
 
 TEST(BandDecoderFuzzReplay, CorpusIsFixedAndHasEveryKind) {
-  testing::ExpectReproducible(MakeCorpus, 818,
-                              {{"valid", 300}, {"mutated", 300}, {"refused", 18}, {"garbage", 200}});
+  testing::ExpectReproducible(
+      MakeCorpus, 818, {{"valid", 300}, {"mutated", 300}, {"refused", 18}, {"garbage", 200}});
 }
 
 TEST(BandDecoderFuzzReplay, ValidInputsHoldTheirFrames) {

@@ -9,8 +9,8 @@
 #include <sstream>
 #include <vector>
 
-#include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/descriptor.h>
+#include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/message.h>
 #include <google/protobuf/text_format.h>
 
@@ -48,8 +48,8 @@ std::string FieldOnLine(const std::string& text, int line) {
   std::size_t begin = current.find_first_not_of(" \t");
   if (begin == std::string::npos) return {};
   std::size_t end = begin;
-  while (end < current.size() && (std::isalnum(static_cast<unsigned char>(current[end])) != 0 ||
-                                  current[end] == '_')) {
+  while (end < current.size() &&
+         (std::isalnum(static_cast<unsigned char>(current[end])) != 0 || current[end] == '_')) {
     ++end;
   }
   return current.substr(begin, end - begin);
@@ -160,8 +160,8 @@ std::string InFile(const std::string& path, const std::string& what) {
 
 void RequireInRange(double value, const std::string& field, double low, double high) {
   if (!(value > low && value <= high)) {
-    throw ConfigError(field + ": " + FormatValue(value) + " is outside (" + FormatValue(low) + ", " +
-                      FormatValue(high) + "]");
+    throw ConfigError(field + ": " + FormatValue(value) + " is outside (" + FormatValue(low) +
+                      ", " + FormatValue(high) + "]");
   }
 }
 

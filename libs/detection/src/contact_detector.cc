@@ -340,9 +340,8 @@ void ContactDetector::FitMotion(std::size_t n) noexcept {
   const MotionFit early = FitRange(baseline_, baseline_dv_, baseline_da_, 0, half);
   const MotionFit late = FitRange(baseline_, baseline_dv_, baseline_da_, half, n);
   const double keep = 1.0 - kMinExplainedVariance;
-  const bool holds =
-      ResidualShare(baseline_, baseline_dv_, baseline_da_, half, n, early) <= keep &&
-      ResidualShare(baseline_, baseline_dv_, baseline_da_, 0, half, late) <= keep;
+  const bool holds = ResidualShare(baseline_, baseline_dv_, baseline_da_, half, n, early) <= keep &&
+                     ResidualShare(baseline_, baseline_dv_, baseline_da_, 0, half, late) <= keep;
   const MotionFit fit = holds ? FitRange(baseline_, baseline_dv_, baseline_da_, 0, n) : MotionFit{};
   velocity_gain_ = fit.beta;
   acceleration_gain_ = fit.gamma;

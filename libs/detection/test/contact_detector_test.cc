@@ -508,9 +508,10 @@ TEST(ContactDetector, MotionCompensationTakesTheUsersSpeedOutOfTheSlope) {
   }
   const double compensated_mean_s = compensated_delay_sum_s / 10.0;
   const double plain_mean_s = plain_found ? plain_delay_sum_s / plain_found : 1.0;
-  std::printf("wandering user, 10 seeds: compensated: 10 found, mean delay %.1f ms, max %.1f ms; "
-              "plain: %d found, mean delay %.1f ms\n",
-              1e3 * compensated_mean_s, 1e3 * max_delay_s, plain_found, 1e3 * plain_mean_s);
+  std::printf(
+      "wandering user, 10 seeds: compensated: 10 found, mean delay %.1f ms, max %.1f ms; "
+      "plain: %d found, mean delay %.1f ms\n",
+      1e3 * compensated_mean_s, 1e3 * max_delay_s, plain_found, 1e3 * plain_mean_s);
   EXPECT_LT(compensated_mean_s, 0.75 * plain_mean_s);
 }
 

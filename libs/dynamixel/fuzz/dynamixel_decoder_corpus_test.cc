@@ -135,7 +135,8 @@ std::vector<Input> MakeCorpus() {
 }
 
 TEST(DynamixelDecoderFuzzReplay, CorpusIsFixedAndHasEveryKind) {
-  testing::ExpectReproducible(MakeCorpus, 800, {{"valid", 300}, {"mutated", 300}, {"garbage", 200}});
+  testing::ExpectReproducible(MakeCorpus, 800,
+                              {{"valid", 300}, {"mutated", 300}, {"garbage", 200}});
 }
 
 TEST(DynamixelDecoderFuzzReplay, ValidInputsHoldTheirPackets) {

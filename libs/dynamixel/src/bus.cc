@@ -53,13 +53,12 @@ void Bus::Receive(std::uint8_t id, const char* what, Packet& packet, std::size_t
       throw BusError(BusError::Kind::kTimeout, id,
                      IdText(id) + ": no reply to " + what + " within " +
                          std::to_string(reply_timeout_.count()) + " us" +
-                         (partial                     ? " (truncated packet)"
-                          : stale_params != kAnyParams ? " (a reply with " +
-                                                             std::to_string(stale_params) +
-                                                             " parameters skipped, expected " +
-                                                             std::to_string(params) + ")"
-                          : decoder_.crc_errors() > 0  ? " (bad CRC seen)"
-                                                       : ""));
+                         (partial ? " (truncated packet)"
+                          : stale_params != kAnyParams
+                              ? " (a reply with " + std::to_string(stale_params) +
+                                    " parameters skipped, expected " + std::to_string(params) + ")"
+                          : decoder_.crc_errors() > 0 ? " (bad CRC seen)"
+                                                      : ""));
     }
     std::size_t n = 0;
     try {

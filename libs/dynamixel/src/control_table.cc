@@ -4,15 +4,50 @@
 namespace tentacle::dynamixel::xm430 {
 
 const Entry* const kEntries[] = {
-    &kModelNumberEntry, &kFirmwareVersion, &kId, &kBaudRate, &kReturnDelayTime, &kDriveMode,
-    &kOperatingMode, &kProtocolType, &kHomingOffset, &kMovingThreshold, &kTemperatureLimit,
-    &kMaxVoltageLimit, &kMinVoltageLimit, &kPwmLimit, &kCurrentLimit, &kVelocityLimit,
-    &kMaxPositionLimit, &kMinPositionLimit, &kShutdown, &kTorqueEnable, &kLed,
-    &kStatusReturnLevel, &kRegisteredInstruction, &kHardwareErrorStatus, &kVelocityIGain,
-    &kVelocityPGain, &kBusWatchdog, &kGoalPwm, &kGoalCurrent, &kGoalVelocity,
-    &kProfileAcceleration, &kProfileVelocity, &kGoalPosition, &kRealtimeTick, &kMoving,
-    &kMovingStatus, &kPresentPwm, &kPresentCurrent, &kPresentVelocity, &kPresentPosition,
-    &kVelocityTrajectory, &kPositionTrajectory, &kPresentInputVoltage, &kPresentTemperature,
+    &kModelNumberEntry,
+    &kFirmwareVersion,
+    &kId,
+    &kBaudRate,
+    &kReturnDelayTime,
+    &kDriveMode,
+    &kOperatingMode,
+    &kProtocolType,
+    &kHomingOffset,
+    &kMovingThreshold,
+    &kTemperatureLimit,
+    &kMaxVoltageLimit,
+    &kMinVoltageLimit,
+    &kPwmLimit,
+    &kCurrentLimit,
+    &kVelocityLimit,
+    &kMaxPositionLimit,
+    &kMinPositionLimit,
+    &kShutdown,
+    &kTorqueEnable,
+    &kLed,
+    &kStatusReturnLevel,
+    &kRegisteredInstruction,
+    &kHardwareErrorStatus,
+    &kVelocityIGain,
+    &kVelocityPGain,
+    &kBusWatchdog,
+    &kGoalPwm,
+    &kGoalCurrent,
+    &kGoalVelocity,
+    &kProfileAcceleration,
+    &kProfileVelocity,
+    &kGoalPosition,
+    &kRealtimeTick,
+    &kMoving,
+    &kMovingStatus,
+    &kPresentPwm,
+    &kPresentCurrent,
+    &kPresentVelocity,
+    &kPresentPosition,
+    &kVelocityTrajectory,
+    &kPositionTrajectory,
+    &kPresentInputVoltage,
+    &kPresentTemperature,
 };
 const int kEntryCount = static_cast<int>(sizeof(kEntries) / sizeof(kEntries[0]));
 
@@ -37,12 +72,18 @@ int CodeOfBaud(int baud) {
 
 const char* HardwareErrorName(std::uint8_t bit) {
   switch (bit) {
-    case kInputVoltageError: return "Input Voltage Error";
-    case kOverheatingError: return "Overheating Error";
-    case kMotorEncoderError: return "Motor Encoder Error";
-    case kElectricalShockError: return "Electrical Shock Error";
-    case kOverloadError: return "Overload Error";
-    default: return "unknown hardware error";
+    case kInputVoltageError:
+      return "Input Voltage Error";
+    case kOverheatingError:
+      return "Overheating Error";
+    case kMotorEncoderError:
+      return "Motor Encoder Error";
+    case kElectricalShockError:
+      return "Electrical Shock Error";
+    case kOverloadError:
+      return "Overload Error";
+    default:
+      return "unknown hardware error";
   }
 }
 

@@ -35,14 +35,22 @@ std::uint16_t Crc16(const std::uint8_t* data, std::size_t size, std::uint16_t cr
 
 const char* StatusErrorName(std::uint8_t err) {
   switch (static_cast<StatusError>(err & 0x7F)) {
-    case StatusError::kNone: return "OK";
-    case StatusError::kResultFail: return "Result Fail";
-    case StatusError::kInstructionError: return "Instruction Error";
-    case StatusError::kCrcError: return "CRC Error";
-    case StatusError::kDataRangeError: return "Data Range Error";
-    case StatusError::kDataLengthError: return "Data Length Error";
-    case StatusError::kDataLimitError: return "Data Limit Error";
-    case StatusError::kAccessError: return "Access Error";
+    case StatusError::kNone:
+      return "OK";
+    case StatusError::kResultFail:
+      return "Result Fail";
+    case StatusError::kInstructionError:
+      return "Instruction Error";
+    case StatusError::kCrcError:
+      return "CRC Error";
+    case StatusError::kDataRangeError:
+      return "Data Range Error";
+    case StatusError::kDataLengthError:
+      return "Data Length Error";
+    case StatusError::kDataLimitError:
+      return "Data Limit Error";
+    case StatusError::kAccessError:
+      return "Access Error";
   }
   return "unknown error";
 }
@@ -113,8 +121,8 @@ bool EncodeAddressList(Instruction instruction, std::uint16_t address, std::uint
 }
 }  // namespace
 
-bool EncodeWrite(std::uint8_t id, std::uint16_t address, const std::uint8_t* data,
-                 std::size_t size, PacketBuffer& out) {
+bool EncodeWrite(std::uint8_t id, std::uint16_t address, const std::uint8_t* data, std::size_t size,
+                 PacketBuffer& out) {
   return EncodeAddressData(id, Instruction::kWrite, address, data, size, out);
 }
 
@@ -177,12 +185,18 @@ bool EncodeStatus(std::uint8_t id, std::uint8_t err, const std::uint8_t* params,
 
 const char* DecodeIssueName(DecodeIssue issue) {
   switch (issue) {
-    case DecodeIssue::kNone: return "none";
-    case DecodeIssue::kGarbage: return "garbage before a header";
-    case DecodeIssue::kBadCrc: return "bad CRC";
-    case DecodeIssue::kBadLength: return "impossible length field";
-    case DecodeIssue::kBadId: return "invalid ID (0xFD or 0xFF)";
-    case DecodeIssue::kTruncated: return "truncated packet";
+    case DecodeIssue::kNone:
+      return "none";
+    case DecodeIssue::kGarbage:
+      return "garbage before a header";
+    case DecodeIssue::kBadCrc:
+      return "bad CRC";
+    case DecodeIssue::kBadLength:
+      return "impossible length field";
+    case DecodeIssue::kBadId:
+      return "invalid ID (0xFD or 0xFF)";
+    case DecodeIssue::kTruncated:
+      return "truncated packet";
   }
   return "?";
 }

@@ -64,8 +64,8 @@ bool Xm430Pair::ReadStates(std::array<ServoState, 2>& states) {
     bus_.FastSyncRead(xm430::kStateBlockAddress, xm430::kStateBlockSize, options_.ids.data(), 2,
                       block, errors);
   } else {
-    bus_.SyncRead(xm430::kStateBlockAddress, xm430::kStateBlockSize, options_.ids.data(), 2,
-                  block, errors);
+    bus_.SyncRead(xm430::kStateBlockAddress, xm430::kStateBlockSize, options_.ids.data(), 2, block,
+                  errors);
   }
   bool healthy = true;
   for (std::size_t i = 0; i < 2; ++i) {

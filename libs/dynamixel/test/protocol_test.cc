@@ -177,8 +177,8 @@ TEST(Decoder, ResynchronisesAfterGarbage) {
 TEST(FrameBuffer, KeepsOnlyATrailingBeginningOfAHeader) {
   // Each case: bytes fed, bytes SkipToHeader keeps.
   const std::vector<std::pair<std::string, std::size_t>> cases = {
-      {"00 13 FF", 1},         {"42 FF FF", 2},   {"42 FF FF FD", 3}, {"42 FD", 0},
-      {"FF FF FD FD", 0},      {"FF FD FF", 1},   {"FF", 1},          {"", 0},
+      {"00 13 FF", 1},         {"42 FF FF", 2}, {"42 FF FF FD", 3}, {"42 FD", 0},
+      {"FF FF FD FD", 0},      {"FF FD FF", 1}, {"FF", 1},          {"", 0},
       {"13 FF FF FD 00 01", 5}};
   for (const auto& [text, kept] : cases) {
     FrameBuffer buffer;

@@ -60,8 +60,8 @@ Design ComputeDesign(const DesignParams& params) {
   // The centre line runs midway between the spiral and its next turn: r_c = a (1 + e^{2 pi b})/2
   // e^{b theta}, itself a logarithmic spiral; its arc over one step from theta is
   // a (1 + e^{2 pi b}) sqrt(b^2 + 1) / (2 b) (e^{b step} - 1) e^{b theta}.
-  const double first_length = a * (1.0 + turn) * std::sqrt(b * b + 1.0) / (2.0 * b) *
-                              (design.scale_ratio - 1.0);
+  const double first_length =
+      a * (1.0 + turn) * std::sqrt(b * b + 1.0) / (2.0 * b) * (design.scale_ratio - 1.0);
   const double first_width = a * (turn - 1.0);  // delta(0) = a e^{2 pi b} - a
   // The model's constant cable offset is the 12th segment's (or the middle one's when shorter);
   // the other segments' offsets scale with their width.

@@ -17,8 +17,7 @@ double ShapeModel::CableDifferenceMm(double motor_rotation_deg) const {
 }
 
 double ShapeModel::STipMm(double cable_difference_mm) const {
-  const double exponent =
-      design_.b * cable_difference_mm / (2.0 * design_.params.cable_offset_mm);
+  const double exponent = design_.b * cable_difference_mm / (2.0 * design_.params.cable_offset_mm);
   if (!(exponent > 1e-12)) return std::numeric_limits<double>::infinity();
   return design_.total_length_mm / std::expm1(exponent);
 }
@@ -46,8 +45,7 @@ double ShapeModel::NormalWidthAt(double u_mm) const {
   return WidthAt(u_mm) / std::sqrt(1.0 + design_.b * design_.b);
 }
 
-Eigen::Vector2d ShapeModel::ClosedForm(double u_mm, double s_tip_mm, double length_mm,
-                                       double b) {
+Eigen::Vector2d ShapeModel::ClosedForm(double u_mm, double s_tip_mm, double length_mm, double b) {
   if (!std::isfinite(s_tip_mm)) return {0.0, u_mm};
   // With S = S_tip + L and theta = (1/b) ln(S / (S - u)):
   //   x = S b / (1 + b^2) [1 - e^{-b theta} (b sin theta + cos theta)]

@@ -11,8 +11,8 @@ namespace tentacle::geometry {
 namespace {
 
 const char* ZoneColour(int zone) {
-  static const char* kColours[] = {"#7f7f7f", "#185FA5", "#BA7517", "#C0451F", "#534AB7",
-                                   "#0F6E56"};
+  static const char* kColours[] = {"#7f7f7f", "#185FA5", "#BA7517",
+                                   "#C0451F", "#534AB7", "#0F6E56"};
   return kColours[std::clamp(zone, 0, 5)];
 }
 
@@ -113,9 +113,9 @@ std::string RenderSvg(const ShapeModel& model, const std::vector<double>& motor_
       << Num(height_px) << "\" viewBox=\"0 0 " << Num(width_px) << " " << Num(height_px)
       << "\" font-family=\"sans-serif\">\n";
   svg << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  svg << "<text x=\"10\" y=\"22\" font-size=\"15\">" << options.title << ": b = "
-      << Short(std::round(design.b * 1e4) / 1e4) << ", " << design.params.segment_count << " segments, "
-      << Short(std::round(design.total_length_mm) / 10.0) << " cm</text>\n";
+  svg << "<text x=\"10\" y=\"22\" font-size=\"15\">" << options.title
+      << ": b = " << Short(std::round(design.b * 1e4) / 1e4) << ", " << design.params.segment_count
+      << " segments, " << Short(std::round(design.total_length_mm) / 10.0) << " cm</text>\n";
   for (std::size_t k = 0; k < outlines.size(); ++k) {
     const Outline& outline = outlines[k];
     const double offset = offsets_mm[k];
@@ -139,8 +139,8 @@ std::string RenderSvg(const ShapeModel& model, const std::vector<double>& motor_
   }
   // Scale bar: 100 mm.
   const double bar_y = height_px - 14.0;
-  svg << "<line x1=\"10\" y1=\"" << Num(bar_y) << "\" x2=\"" << Num(10 + 100 * scale)
-      << "\" y2=\"" << Num(bar_y) << "\" stroke=\"black\" stroke-width=\"3\"/>\n";
+  svg << "<line x1=\"10\" y1=\"" << Num(bar_y) << "\" x2=\"" << Num(10 + 100 * scale) << "\" y2=\""
+      << Num(bar_y) << "\" stroke=\"black\" stroke-width=\"3\"/>\n";
   svg << "<text x=\"10\" y=\"" << Num(bar_y - 6) << "\" font-size=\"12\">100 mm</text>\n";
   svg << "<text x=\"" << Num(24 + 100 * scale) << "\" y=\"" << Num(bar_y + 4)
       << "\" font-size=\"12\">base at the bottom, coiling clockwise; zones of "

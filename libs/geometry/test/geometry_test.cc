@@ -92,8 +92,7 @@ TEST(Shape, NumericalIntegrationMatchesClosedForm) {
     const double s_tip = model.STipMm(model.CableDifferenceMm(rotation));
     double worst = 0.0;
     for (int i = 0; i < points.rows(); ++i) {
-      const double u =
-          d.total_length_mm * i / static_cast<double>(points.rows() - 1);
+      const double u = d.total_length_mm * i / static_cast<double>(points.rows() - 1);
       Eigen::Vector2d exact = ShapeModel::ClosedForm(u, s_tip, d.total_length_mm, d.b);
       worst = std::max(worst, (points.row(i).transpose() - exact).norm());
     }

@@ -16,7 +16,8 @@ KernelWorkerBoost::KernelWorkerBoost(int priority, std::string proc_root, int re
   Scan();
   thread_ = std::thread([this] {
     std::unique_lock<std::mutex> lock(mutex_);
-    while (!stop_cv_.wait_for(lock, std::chrono::milliseconds(rescan_ms_), [this] { return stop_; })) {
+    while (
+        !stop_cv_.wait_for(lock, std::chrono::milliseconds(rescan_ms_), [this] { return stop_; })) {
       lock.unlock();
       Scan();
       lock.lock();

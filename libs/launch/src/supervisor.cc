@@ -93,9 +93,12 @@ std::string FindExecutable(const std::string& command, const std::string& bin_di
 
 Restart RestartOf(int value) {
   switch (value) {
-    case config::LaunchService::NEVER: return Restart::kNever;
-    case config::LaunchService::ALWAYS: return Restart::kAlways;
-    default: return Restart::kOnFailure;
+    case config::LaunchService::NEVER:
+      return Restart::kNever;
+    case config::LaunchService::ALWAYS:
+      return Restart::kAlways;
+    default:
+      return Restart::kOnFailure;
   }
 }
 
@@ -119,8 +122,8 @@ std::vector<ServiceSpec> ResolveServices(const config::LaunchManifest& manifest,
     spec.name = entry.name();
     spec.path = FindExecutable(entry.command(), bin_dir);
     if (spec.path.empty()) {
-      throw std::invalid_argument(label + ": executable '" + entry.command() +
-                                  "' not found in " + bin_dir + " or PATH");
+      throw std::invalid_argument(label + ": executable '" + entry.command() + "' not found in " +
+                                  bin_dir + " or PATH");
     }
     for (const auto& arg : entry.args()) spec.args.push_back(Expand(arg, variables));
     for (const auto& env : manifest.env()) spec.env.push_back(Expand(env, variables));
@@ -222,16 +225,15 @@ void Supervisor::Reap() {
     child->pid = -1;
     child->last_status = *status;
     const bool failed = !status->success();
-    const bool may_restart =
-        !child->spec.session && child->restarts < child->spec.max_restarts &&
-        (child->spec.restart == Restart::kAlways ||
-         (child->spec.restart == Restart::kOnFailure && failed));
+    const bool may_restart = !child->spec.session && child->restarts < child->spec.max_restarts &&
+                             (child->spec.restart == Restart::kAlways ||
+                              (child->spec.restart == Restart::kOnFailure && failed));
     if (may_restart) {
       ++child->restarts;
       child->restart_pending = true;
-      child->restart_at = std::chrono::steady_clock::now() +
-                          std::chrono::milliseconds(
-                              static_cast<int>(child->spec.restart_delay_s * 1000));
+      child->restart_at =
+          std::chrono::steady_clock::now() +
+          std::chrono::milliseconds(static_cast<int>(child->spec.restart_delay_s * 1000));
       Log(child->spec.name + " " + status->Text() + "; restarting (" +
           std::to_string(child->restarts) + "/" + std::to_string(child->spec.max_restarts) + ")");
     } else {
@@ -248,14 +250,14 @@ void Supervisor::StopAll() {
     if (child.pid <= 0) continue;
     child.process->Signal(SIGCONT);  // a stopped process cannot act on SIGTERM
     child.process->Signal(SIGTERM);
-    const auto deadline = std::chrono::steady_clock::now() +
-                          std::chrono::milliseconds(static_cast<int>(child.spec.stop_timeout_s *
-                                                                     1000));
+    const auto deadline =
+        std::chrono::steady_clock::now() +
+        std::chrono::milliseconds(static_cast<int>(child.spec.stop_timeout_s * 1000));
     std::optional<process::ExitStatus> status;
     while (!(status = child.process->Poll())) {
       if (std::chrono::steady_clock::now() >= deadline) {
-        Log(child.spec.name + " did not stop within " +
-            std::to_string(child.spec.stop_timeout_s) + " s; killing it");
+        Log(child.spec.name + " did not stop within " + std::to_string(child.spec.stop_timeout_s) +
+            " s; killing it");
         status = child.process->Stop(std::chrono::milliseconds(0));
         break;
       }
@@ -274,24 +276,23 @@ Outcome Supervisor::Run(const std::function<bool()>& stop_requested) {
   for (auto& child : children_) {
     if (stop_requested()) break;
     Start(*child);
-    const auto deadline = std::chrono::steady_clock::now() +
-                          std::chrono::milliseconds(static_cast<int>(child->spec.ready_timeout_s *
-                                                                     1000));
+    const auto deadline =
+        std::chrono::steady_clock::now() +
+        std::chrono::milliseconds(static_cast<int>(child->spec.ready_timeout_s * 1000));
     while (!child->ready) {
       Pump(20);
       Reap();
-      if (child->pid <= 0 || stop_requested() ||
-          std::chrono::steady_clock::now() >= deadline) {
+      if (child->pid <= 0 || stop_requested() || std::chrono::steady_clock::now() >= deadline) {
         outcome.exit_code = stop_requested() ? 130 : 1;
-        outcome.reason = stop_requested()
-                             ? "stop requested"
-                             : child->spec.name + (child->pid <= 0 ? " exited before it was ready"
-                                                                   : " did not get ready (no '" +
-                                                                         child->spec.ready_pattern +
-                                                                         "' within " +
-                                                                         std::to_string(static_cast<int>(
-                                                                             child->spec.ready_timeout_s)) +
-                                                                         " s)");
+        outcome.reason =
+            stop_requested()
+                ? "stop requested"
+                : child->spec.name +
+                      (child->pid <= 0
+                           ? " exited before it was ready"
+                           : " did not get ready (no '" + child->spec.ready_pattern + "' within " +
+                                 std::to_string(static_cast<int>(child->spec.ready_timeout_s)) +
+                                 " s)");
         Log(outcome.reason + "; stopping");
         StopAll();
         return outcome;

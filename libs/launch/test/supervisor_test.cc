@@ -127,7 +127,8 @@ TEST(Manifest, ResolvesAndValidates) {
     env: "A=${DOMAIN}"
     services { name: "one" command: "sh" args: "-c" args: "echo ${RUN_DIR}" host: "desk" }
     services { name: "two" command: "sh" host: "board" }
-  )", "inline", manifest);
+  )",
+                    "inline", manifest);
   Variables vars{{"DOMAIN", "7"}, {"RUN_DIR", "/tmp/x"}};
   auto all = ResolveServices(manifest, "", "/nonexistent", vars);
   ASSERT_EQ(all.size(), 2u);
@@ -164,7 +165,8 @@ TEST(Manifest, RealtimeOffReachesTheServiceEnvironment) {
   config::ParseText(R"(
     services { name: "a" command: "sh" }
     services { name: "b" command: "sh" realtime: false }
-  )", "on", on);
+  )",
+                    "on", on);
   auto services = ResolveServices(on, "", "/nonexistent", {});
   EXPECT_FALSE(has_off(services[0]));
   EXPECT_TRUE(has_off(services[1]));
@@ -173,7 +175,8 @@ TEST(Manifest, RealtimeOffReachesTheServiceEnvironment) {
     realtime: false
     services { name: "a" command: "sh" }
     services { name: "b" command: "sh" realtime: true }
-  )", "off", off);
+  )",
+                    "off", off);
   services = ResolveServices(off, "", "/nonexistent", {});
   EXPECT_TRUE(has_off(services[0]));
   EXPECT_FALSE(has_off(services[1]));

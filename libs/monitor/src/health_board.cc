@@ -33,9 +33,12 @@ std::string Pad(const std::string& text, std::size_t width, bool right = false) 
 
 const char* StateName(ProcessState state) {
   switch (state) {
-    case ProcessState::kAlive: return "alive";
-    case ProcessState::kStale: return "stale";
-    case ProcessState::kGone: return "gone";
+    case ProcessState::kAlive:
+      return "alive";
+    case ProcessState::kStale:
+      return "stale";
+    case ProcessState::kGone:
+      return "gone";
   }
   return "?";
 }
@@ -95,8 +98,8 @@ nlohmann::json HealthBoard::ToJson(int domain, std::int64_t now_ns) const {
       j["deadline_ms"] = e.deadline_ms;
       j["rate_hz"] = e.rate_hz;
       j["samples_total"] = e.samples_total;
-      j["latency_us"] = {{"p50", e.latency_p50_us}, {"p99", e.latency_p99_us},
-                         {"max", e.latency_max_us}};
+      j["latency_us"] = {
+          {"p50", e.latency_p50_us}, {"p99", e.latency_p99_us}, {"max", e.latency_max_us}};
       j["chain_latency_us"] = {{"p50", e.chain_latency_p50_us},
                                {"p99", e.chain_latency_p99_us},
                                {"max", e.chain_latency_max_us}};
@@ -111,11 +114,11 @@ nlohmann::json HealthBoard::ToJson(int domain, std::int64_t now_ns) const {
     }
     p["metrics"] = nlohmann::json::array();
     for (const auto& m : r.metrics) {
-      p["metrics"].push_back({{"name", m.name},
-                              {"latency_us", {{"p50", m.p50_us}, {"p99", m.p99_us},
-                                              {"max", m.max_us}}},
-                              {"window_count", m.window_count},
-                              {"total", m.total}});
+      p["metrics"].push_back(
+          {{"name", m.name},
+           {"latency_us", {{"p50", m.p50_us}, {"p99", m.p99_us}, {"max", m.max_us}}},
+           {"window_count", m.window_count},
+           {"total", m.total}});
     }
     out["processes"].push_back(std::move(p));
   }
@@ -174,7 +177,8 @@ std::string HealthBoard::ToTable(int domain, std::int64_t now_ns) const {
   }
   (void)now_ns;
   out << "latencies in us unless marked; MISS = deadline periods missed (total, last second); "
-         "LIVE = alive writers/matched (R), matched readers (W); M = a latency the process measures "
+         "LIVE = alive writers/matched (R), matched readers (W); M = a latency the process "
+         "measures "
          "itself (RATE = samples/s over the window)\n";
   return out.str();
 }

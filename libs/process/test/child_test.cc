@@ -160,8 +160,7 @@ TEST(Child, StdinPipeCarriesLinesAndItsCloseIsEndOfFile) {
   Child child(options);
   ASSERT_GE(child.stdin_fd(), 0);
   const std::string text = "ping\n";
-  ASSERT_EQ(::write(child.stdin_fd(), text.data(), text.size()),
-            static_cast<ssize_t>(text.size()));
+  ASSERT_EQ(::write(child.stdin_fd(), text.data(), text.size()), static_cast<ssize_t>(text.size()));
   EXPECT_FALSE(child.Wait(milliseconds(200)).has_value());  // still reading
   child.CloseStdin();
   EXPECT_EQ(child.stdin_fd(), -1);

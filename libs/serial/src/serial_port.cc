@@ -16,9 +16,7 @@ int SetBaudTermios2(int fd, int baud);
 }
 
 namespace {
-std::string Errno(const std::string& what, int error) {
-  return what + ": " + std::strerror(error);
-}
+std::string Errno(const std::string& what, int error) { return what + ": " + std::strerror(error); }
 }  // namespace
 
 void ConfigureRaw(int fd, int baud, const std::string& name) {
@@ -35,8 +33,8 @@ void ConfigureRaw(int fd, int baud, const std::string& name) {
   if (tcsetattr(fd, TCSANOW, &tio) != 0) throw SerialError(Errno(name + ": tcsetattr", errno));
   const int error = detail::SetBaudTermios2(fd, baud);
   if (error != 0) {
-    throw SerialError(Errno(name + ": the port does not take " + std::to_string(baud) + " baud",
-                            error));
+    throw SerialError(
+        Errno(name + ": the port does not take " + std::to_string(baud) + " baud", error));
   }
 }
 

@@ -37,8 +37,10 @@ TEST(SerialPort, RawBytesBothWaysOverAPty) {
   std::vector<std::uint8_t> back;
   for (int tries = 0; tries < 100 && back.size() < 256; ++tries) {
     ssize_t n = ::read(pty.master_fd(), buffer, sizeof(buffer));
-    if (n > 0) back.insert(back.end(), buffer, buffer + n);
-    else usleep(1000);
+    if (n > 0)
+      back.insert(back.end(), buffer, buffer + n);
+    else
+      usleep(1000);
   }
   EXPECT_EQ(back, all);
 }
@@ -86,8 +88,8 @@ TEST(SerialPort, MissingDeviceNamesThePath) {
 
 // A fake sysfs: /dev/serial/by-id-style link -> ttyUSB7, whose latency_timer reads 16.
 struct FakeAdapter {
-  std::filesystem::path root = std::filesystem::temp_directory_path() /
-                               ("tentacle-sysfs-" + std::to_string(::getpid()));
+  std::filesystem::path root =
+      std::filesystem::temp_directory_path() / ("tentacle-sysfs-" + std::to_string(::getpid()));
   std::filesystem::path attribute = root / "bus/usb-serial/devices/ttyUSB7/latency_timer";
   std::filesystem::path device = root / "dev/ttyUSB7";
   std::filesystem::path link = root / "dev/usb-FTDI_FT232R-if00-port0";

@@ -52,7 +52,7 @@ TEST(SequenceTracker, CountsGapsPerWriter) {
   SequenceTracker tracker;
   EXPECT_EQ(tracker.Observe(1, 1), 0u);
   EXPECT_EQ(tracker.Observe(1, 2), 0u);
-  EXPECT_EQ(tracker.Observe(1, 5), 2u);   // 3 and 4 lost
+  EXPECT_EQ(tracker.Observe(1, 5), 2u);    // 3 and 4 lost
   EXPECT_EQ(tracker.Observe(2, 100), 0u);  // first from writer 2: nothing to compare
   EXPECT_EQ(tracker.Observe(2, 101), 0u);
   EXPECT_EQ(tracker.Observe(1, 6), 0u);

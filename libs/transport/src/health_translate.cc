@@ -60,7 +60,7 @@ telemetry::ProcessHealth FromHealthMsg(const msg::Health& health) {
     telemetry::EndpointSnapshot snap;
     snap.topic = e.topic();
     snap.role = e.role() == msg::ROLE_WRITER ? telemetry::EndpointRole::kWriter
-                                              : telemetry::EndpointRole::kReader;
+                                             : telemetry::EndpointRole::kReader;
     snap.deadline_ms = e.deadline_ms();
     snap.rate_hz = e.rate_hz();
     snap.samples_total = e.samples_total();

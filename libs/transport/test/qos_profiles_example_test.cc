@@ -15,8 +15,8 @@ TEST(QosProfilesExample, OverridesRawEmgDeadline) {
   options.profiles_file = std::string(TENTACLE_SOURCE_DIR) + "/deploy/qos/overrides-example.xml";
   Node node(options);
   auto writer = node.CreateWriter<msg::EmgFrame>(topic::kEmgRaw);
-  auto reader =
-      node.CreateReader<msg::EmgFrame>(topic::kEmgRaw, [](const msg::EmgFrame&, const ReceiveInfo&) {});
+  auto reader = node.CreateReader<msg::EmgFrame>(topic::kEmgRaw,
+                                                 [](const msg::EmgFrame&, const ReceiveInfo&) {});
   EXPECT_DOUBLE_EQ(writer->qos().deadline_ms, 4.0);
   EXPECT_DOUBLE_EQ(reader->qos().deadline_ms, 4.0);
   EXPECT_EQ(writer->qos().history_depth, 100);

@@ -260,10 +260,10 @@ class ContactDetector {
   double period_s_ = 0.0;  // of the grid
   // Grid points one Update() may step (max_gap_s, plus margin).
   std::int64_t max_steps_ = 0;
-  std::vector<double> baseline_;  // slopes of the baseline window, sized at construction
+  std::vector<double> baseline_;     // slopes of the baseline window, sized at construction
   std::vector<double> baseline_dv_;  // the velocity's slope and its derivative over the window
   std::vector<double> baseline_da_;  // (motion compensation only; empty otherwise)
-  std::vector<double> scratch_;   // for the median and the MAD, sized at construction
+  std::vector<double> scratch_;      // for the median and the MAD, sized at construction
 
   Phase phase_ = Phase::kIdle;
   bool primed_ = false;

@@ -32,7 +32,7 @@ struct MotorLogRow {
   /// The servo's present velocity (column present_velocity), for motion compensation; the
   /// velocity when the log has none.
   double present_velocity_rad_s = 0.0;
-  int line = 0;                 ///< 1-based line in the source, for messages
+  int line = 0;  ///< 1-based line in the source, for messages
 };
 
 struct MotorLog {

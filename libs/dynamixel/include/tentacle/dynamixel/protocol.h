@@ -74,8 +74,8 @@ bool EncodePacket(std::uint8_t id, Instruction instruction, const std::uint8_t* 
 // Builders of the instructions the driver and the tests use.
 bool EncodePing(std::uint8_t id, PacketBuffer& out);
 bool EncodeRead(std::uint8_t id, std::uint16_t address, std::uint16_t length, PacketBuffer& out);
-bool EncodeWrite(std::uint8_t id, std::uint16_t address, const std::uint8_t* data,
-                 std::size_t size, PacketBuffer& out);
+bool EncodeWrite(std::uint8_t id, std::uint16_t address, const std::uint8_t* data, std::size_t size,
+                 PacketBuffer& out);
 bool EncodeRegWrite(std::uint8_t id, std::uint16_t address, const std::uint8_t* data,
                     std::size_t size, PacketBuffer& out);
 bool EncodeAction(std::uint8_t id, PacketBuffer& out);
@@ -97,7 +97,7 @@ bool EncodeStatus(std::uint8_t id, std::uint8_t err, const std::uint8_t* params,
 struct Packet {
   std::uint8_t id = 0;
   std::uint8_t instruction = 0;
-  std::uint8_t error = 0;  ///< status packets only
+  std::uint8_t error = 0;       ///< status packets only
   std::size_t param_count = 0;  ///< for status packets, the parameters after ERR
   std::array<std::uint8_t, kMaxParams> params{};
   bool is_status() const { return instruction == static_cast<std::uint8_t>(Instruction::kStatus); }
@@ -106,11 +106,11 @@ struct Packet {
 /// What the decoder threw away, and why.
 enum class DecodeIssue {
   kNone,
-  kGarbage,        ///< bytes before a header
-  kBadCrc,         ///< a complete frame whose CRC did not match
-  kBadLength,      ///< LEN below 3 (instruction) / 4 (status) or beyond the buffer
-  kBadId,          ///< ID 0xFD or 0xFF
-  kTruncated,      ///< Flush() found an incomplete frame (the line went quiet mid-packet)
+  kGarbage,    ///< bytes before a header
+  kBadCrc,     ///< a complete frame whose CRC did not match
+  kBadLength,  ///< LEN below 3 (instruction) / 4 (status) or beyond the buffer
+  kBadId,      ///< ID 0xFD or 0xFF
+  kTruncated,  ///< Flush() found an incomplete frame (the line went quiet mid-packet)
 };
 const char* DecodeIssueName(DecodeIssue issue);
 

@@ -30,24 +30,24 @@ struct DesignParams {
 /// One segment, numbered from the tip (1) to the base (segment_count).
 struct Segment {
   int index = 0;
-  double theta_start_deg = 0.0;   ///< spiral angle where the segment starts (tip side)
+  double theta_start_deg = 0.0;  ///< spiral angle where the segment starts (tip side)
   double theta_end_deg = 0.0;
-  double length_mm = 0.0;         ///< along the centre line
-  double width_mm = 0.0;          ///< thickness delta at the segment's tip-side face
-  double cable_offset_mm = 0.0;   ///< cable distance from the centre line, scaled with width
+  double length_mm = 0.0;             ///< along the centre line
+  double width_mm = 0.0;              ///< thickness delta at the segment's tip-side face
+  double cable_offset_mm = 0.0;       ///< cable distance from the centre line, scaled with width
   double cumulative_length_mm = 0.0;  ///< from the tip to this segment's base-side face
 };
 
 struct Design {
   DesignParams params;
-  double b = 0.0;             ///< winding rate of r = a e^{b theta}
-  double scale_ratio = 0.0;   ///< beta = e^{b step}: each segment is beta times the previous one
+  double b = 0.0;            ///< winding rate of r = a e^{b theta}
+  double scale_ratio = 0.0;  ///< beta = e^{b step}: each segment is beta times the previous one
   double total_length_mm = 0.0;
-  double max_winding_turns = 0.0;  ///< segment_count * step / 360
+  double max_winding_turns = 0.0;       ///< segment_count * step / 360
   double max_motor_rotation_deg = 0.0;  ///< motor rotation that reaches maximum winding
   double tip_width_mm = 0.0;
   double base_width_mm = 0.0;
-  std::vector<Segment> segments;   ///< tip first
+  std::vector<Segment> segments;  ///< tip first
 };
 
 /// Winding rate b for a taper angle (rad): solves

@@ -23,9 +23,9 @@ enum class Restart { kNever, kOnFailure, kAlways };
 
 struct ServiceSpec {
   std::string name;
-  std::string path;                 ///< resolved executable
-  std::vector<std::string> args;    ///< expanded
-  std::vector<std::string> env;     ///< NAME=value
+  std::string path;               ///< resolved executable
+  std::vector<std::string> args;  ///< expanded
+  std::vector<std::string> env;   ///< NAME=value
   Restart restart = Restart::kOnFailure;
   int max_restarts = 3;
   double restart_delay_s = 0.5;

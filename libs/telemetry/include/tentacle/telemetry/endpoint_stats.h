@@ -50,11 +50,11 @@ struct ProcessHealth {
 
 /// What a reader knows about one received sample, passed to the callback with it.
 struct ReceiveInfo {
-  std::int64_t receive_time_ns = 0;   ///< CLOCK_REALTIME at reception
-  double latency_us = 0.0;            ///< source_time -> receive
-  double chain_latency_us = 0.0;      ///< origin_time -> receive
-  std::uint64_t lost_before = 0;      ///< samples of this writer lost just before this one
-  std::uint64_t publication_id = 0;   ///< stable id of the writer that sent it
+  std::int64_t receive_time_ns = 0;  ///< CLOCK_REALTIME at reception
+  double latency_us = 0.0;           ///< source_time -> receive
+  double chain_latency_us = 0.0;     ///< origin_time -> receive
+  std::uint64_t lost_before = 0;     ///< samples of this writer lost just before this one
+  std::uint64_t publication_id = 0;  ///< stable id of the writer that sent it
 };
 
 }  // namespace tentacle::telemetry

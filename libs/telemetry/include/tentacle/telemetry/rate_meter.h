@@ -13,7 +13,10 @@ class RateMeter {
   /// Samples per second since the previous call (the first call measures from `start_ns`).
   double Sample(std::int64_t now_ns) noexcept;
 
-  void Start(std::int64_t now_ns) noexcept { last_ns_ = now_ns; last_total_ = total_; }
+  void Start(std::int64_t now_ns) noexcept {
+    last_ns_ = now_ns;
+    last_total_ = total_;
+  }
 
  private:
   std::uint64_t total_ = 0;

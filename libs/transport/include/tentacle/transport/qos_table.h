@@ -38,7 +38,7 @@ struct TopicQos {
   int history_depth = 10;  ///< KEEP_LAST depth
   Durability durability = Durability::kVolatile;
   Liveliness liveliness = Liveliness::kAutomatic;
-  double lease_ms = 0.0;  ///< liveliness lease; 0: infinite
+  double lease_ms = 0.0;         ///< liveliness lease; 0: infinite
   double nominal_rate_hz = 0.0;  ///< documented publication rate (0: on event)
   /// Rate at which the writer asserts liveliness besides writing (0: only by writing).
   double liveliness_assert_hz = 0.0;
