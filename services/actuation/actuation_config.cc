@@ -3,6 +3,8 @@
 
 #include <algorithm>
 
+#include "tentacle/config/text_config.h"
+
 namespace tentacle::actuation {
 
 std::string FromConfig(const config::ActuationServiceConfig& c, double command_deadline_s,
@@ -41,6 +43,14 @@ std::string FromConfig(const config::ActuationServiceConfig& c, double command_d
   std::string problem = servos.Validate();
   if (problem.empty()) problem = actuator.Validate();
   return problem;
+}
+
+PlainConfigs ToPlainConfigs(const config::ActuationServiceConfig& in, double command_deadline_s,
+                            const std::string& path) {
+  PlainConfigs out;
+  const std::string problem = FromConfig(in, command_deadline_s, out.actuator, out.servos);
+  if (!problem.empty()) throw config::ConfigError((path.empty() ? "defaults: " : "") + problem);
+  return out;
 }
 
 }  // namespace tentacle::actuation

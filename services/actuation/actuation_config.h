@@ -16,4 +16,13 @@ namespace tentacle::actuation {
 std::string FromConfig(const config::ActuationServiceConfig& in, double command_deadline_s,
                        ActuatorConfig& actuator, dynamixel::Xm430ServoPairConfig& servos);
 
+struct PlainConfigs {
+  ActuatorConfig actuator;
+  dynamixel::Xm430ServoPairConfig servos;
+};
+/// The same, throwing config::ConfigError naming the field (after "defaults: " when `path`, the
+/// config file, is empty).
+PlainConfigs ToPlainConfigs(const config::ActuationServiceConfig& in, double command_deadline_s,
+                            const std::string& path);
+
 }  // namespace tentacle::actuation

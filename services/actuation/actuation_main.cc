@@ -9,13 +9,11 @@
 #include <mutex>
 #include <optional>
 
-#include <spdlog/spdlog.h>
-
 #include "actuation_config.h"
-#include "actuation_translate.h"
-#include "tentacle/app/app.h"
 #include "tentacle/app/realtime.h"
-#include "tentacle/config/text_config.h"
+#include "tentacle/app/service.h"
+#include "tentacle/translate/motor_state.h"
+#include "tentacle/translate/velocity_command.h"
 #include "tentacle/transport/clock.h"
 #include "tentacle/transport/writer.h"
 
@@ -23,6 +21,15 @@ namespace {
 
 namespace actuation = tentacle::actuation;
 namespace transport = tentacle::transport;
+using tentacle::config::ActuationServiceConfig;
+
+// The servo pair's serial port gets the low-latency setting before each open.
+actuation::PlainConfigs Plain(const ActuationServiceConfig& config, const std::string& path) {
+  auto out = actuation::ToPlainConfigs(
+      config, transport::QosFor(transport::topic::kVelocityCommand).deadline_ms / 1e3, path);
+  out.servos.prepare_device = tentacle::app::LowerSerialLatency;
+  return out;
+}
 
 class SystemClock : public actuation::Clock {
  public:
@@ -37,7 +44,7 @@ struct Mailbox {
   actuation::ActuatorInput input;
 };
 
-void Run(tentacle::app::App& app, transport::Node& node, actuation::Actuator& actuator) {
+void Loop(tentacle::app::App& app, transport::Node& node, actuation::Actuator& actuator) {
   auto writer = node.CreateWriter<tentacle::msg::MotorState>(transport::topic::kMotorState);
   Mailbox mailbox;
   auto reader = node.CreateReader<tentacle::msg::VelocityCommand>(
@@ -46,7 +53,7 @@ void Run(tentacle::app::App& app, transport::Node& node, actuation::Actuator& ac
         const double received_s = static_cast<double>(transport::MonotonicNs()) / 1e9;
         {
           std::lock_guard<std::mutex> lock(mailbox.mutex);
-          mailbox.input.command = actuation::FromVelocityCommandMsg(command, received_s);
+          mailbox.input.command = tentacle::translate::ToGateCommand(command, received_s);
           ++mailbox.input.command_count;
         }
         mailbox.arrived.notify_one();
@@ -57,7 +64,7 @@ void Run(tentacle::app::App& app, transport::Node& node, actuation::Actuator& ac
   auto publish = [&](const actuation::StepOutput& out) {
     if (!out.publish) return;
     for (const actuation::MotorSample& s : out.samples) {
-      actuation::ToMotorStateMsg(s, sample);
+      tentacle::translate::ToMsg(s, sample);
       writer->Write(sample, out.origin_time_ns);
     }
   };
@@ -96,6 +103,28 @@ void Run(tentacle::app::App& app, transport::Node& node, actuation::Actuator& ac
   report_lifecycle();
 }
 
+// The XM430 pair and the Actuator over it, run by Loop.
+class ActuationService {
+ public:
+  ActuationService(tentacle::app::App& app, const ActuationServiceConfig& config,
+                   transport::Node& node)
+      : app_(app),
+        node_(node),
+        configs_(Plain(config, app.config_path())),
+        servos_(configs_.servos),
+        actuator_(configs_.actuator, servos_, clock_) {}
+
+  void Run() { Loop(app_, node_, actuator_); }
+
+ private:
+  tentacle::app::App& app_;
+  transport::Node& node_;
+  actuation::PlainConfigs configs_;
+  tentacle::dynamixel::Xm430ServoPair servos_;
+  SystemClock clock_;
+  actuation::Actuator actuator_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -105,36 +134,9 @@ int main(int argc, char** argv) {
   app.flags().AddString("device", "serial port of the device (overrides the config's device)",
                         &device);
   app.UseRealtime(70, /*has_loop=*/true);  // docs/realtime.md
-  if (auto code = app.Parse(argc, argv)) return *code;
-  actuation::ActuatorConfig actuator_config;
-  tentacle::dynamixel::Xm430ServoPairConfig servo_config;
-  try {
-    tentacle::config::ActuationServiceConfig config;
-    if (!app.config_path().empty()) tentacle::config::LoadTextFile(app.config_path(), config);
-    if (!device.empty()) config.set_device(device);
-    const double deadline_s =
-        transport::QosFor(transport::topic::kVelocityCommand).deadline_ms / 1000.0;
-    const std::string problem =
-        actuation::FromConfig(config, deadline_s, actuator_config, servo_config);
-    if (!problem.empty()) {
-      throw tentacle::config::ConfigError(
-          (app.config_path().empty() ? std::string("defaults") : app.config_path()) + ": " +
-          problem);
-    }
-  } catch (const std::exception& error) {
-    spdlog::error("{}", error.what());
-    return 2;
-  }
-  servo_config.prepare_device = tentacle::app::LowerSerialLatency;
-  try {
-    transport::Node node(app.NodeOptions());
-    tentacle::dynamixel::Xm430ServoPair servos(servo_config);
-    SystemClock clock;
-    actuation::Actuator actuator(actuator_config, servos, clock);
-    Run(app, node, actuator);
-  } catch (const std::exception& error) {
-    spdlog::error("{}", error.what());
-    return 1;
-  }
-  return 0;
+  return tentacle::app::RunService<ActuationService, ActuationServiceConfig>(
+      app, argc, argv, [&](ActuationServiceConfig& config) {
+        if (!device.empty()) config.set_device(device);
+        Plain(config, app.config_path());
+      });
 }

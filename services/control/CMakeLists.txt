@@ -1,2 +1,2 @@
-tentacle_cc_binary(NAME tentacle-control SRCS control_main.cc control_translate.cc
-  DEPS tentacle::app tentacle::calibration tentacle::control tentacle::config)
+tentacle_cc_binary(NAME tentacle-control SRCS control_main.cc
+  DEPS tentacle::app tentacle::calibration tentacle::control tentacle::config tentacle::translate)

@@ -7,16 +7,20 @@
 // calibrations are libs/calibration's CalibrationCoordinator; the velocity law is libs/control's;
 // this file translates the topics and wires them.
 #include <algorithm>
+#include <ctime>
 #include <mutex>
 
 #include <spdlog/spdlog.h>
 
-#include "control_translate.h"
-#include "tentacle/app/app.h"
+#include "tentacle/app/service.h"
 #include "tentacle/calibration/calibration_coordinator.h"
 #include "tentacle/config/text_config.h"
 #include "tentacle/control/velocity_law.h"
 #include "tentacle/control/velocity_law_settings.h"
+#include "tentacle/translate/activation.h"
+#include "tentacle/translate/calibration.h"
+#include "tentacle/translate/motor_state.h"
+#include "tentacle/translate/velocity_command.h"
 #include "tentacle/transport/clock.h"
 #include "tentacle/transport/writer.h"
 
@@ -26,10 +30,29 @@ namespace msg = tentacle::msg;
 namespace transport = tentacle::transport;
 namespace calibration = tentacle::calibration;
 namespace control = tentacle::control;
+namespace translate = tentacle::translate;
+using tentacle::config::ControlServiceConfig;
+
+// The date a START stamps into the new profile (the translators and the library read no clock).
+std::string NowIso8601() {
+  std::time_t now = std::time(nullptr);
+  char buffer[32];
+  std::strftime(buffer, sizeof(buffer), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return buffer;
+}
+
+// Both settings blocks in their plain form; each throws naming the field.
+void CheckSettings(const ControlServiceConfig& config) {
+  tentacle::config::RequireInRange(config.calibration_state_period_s(),
+                                   "calibration_state_period_s", 0, 60);
+  const auto law = control::VelocityLawConfigFromSettings(config.velocity_law());
+  calibration::CoordinatorConfigFromSettings(config,
+                                             law.mode == control::ChannelMode::kTwoChannel ? 2 : 1);
+}
 
 class ControlService {
  public:
-  ControlService(const tentacle::config::ControlServiceConfig& config, transport::Node& node)
+  ControlService(const ControlServiceConfig& config, transport::Node& node)
       : law_config_(control::VelocityLawConfigFromSettings(config.velocity_law())),
         law_(law_config_),
         state_writer_(
@@ -38,7 +61,7 @@ class ControlService {
             calibration::CoordinatorConfigFromSettings(
                 config, law_config_.mode == control::ChannelMode::kTwoChannel ? 2 : 1),
             [this](const calibration::CalibrationStatus& status) {
-              calibration::ToMsg(status, state_);
+              translate::ToMsg(status, state_);
               state_writer_->Write(state_);
             },
             [](calibration::Severity severity, const std::string& text) {
@@ -53,13 +76,16 @@ class ControlService {
         transport::topic::kMotorState,
         [this](const msg::MotorState& m, const transport::ReceiveInfo&) {
           std::lock_guard<std::mutex> lock(mutex_);
-          rotation_deg_ = m.rotation_deg();
+          rotation_deg_ = translate::FromMsg(m).rotation_deg;
           motor_seen_ = true;
         });
     request_reader_ = node.CreateReader<msg::CalibrationRequest>(
         transport::topic::kCalibrationRequest,
         [this](const msg::CalibrationRequest& r, const transport::ReceiveInfo&) {
-          const auto request = calibration::FromMsg(r);
+          auto request = translate::FromMsg(r);
+          if (request && request->command == calibration::Command::kStart) {
+            request->date = NowIso8601();
+          }
           std::lock_guard<std::mutex> lock(mutex_);
           if (request) {
             coordinator_.OnRequest(*request);
@@ -72,6 +98,7 @@ class ControlService {
         [this](const msg::EmgEnvelope& e, const transport::ReceiveInfo&) { OnEnvelope(e); });
     std::lock_guard<std::mutex> lock(mutex_);
     coordinator_.PublishStatus();
+    spdlog::info("control running on domain {}", node.domain_id());
   }
 
  private:
@@ -87,19 +114,20 @@ class ControlService {
     in.rotation_deg = motor_seen_ ? rotation_deg_ : 0.0;
     const control::VelocityOutput out = law_.Update(in);
     const bool enable = calibrated && !coordinator_.calibrating() && motor_seen_;
-    command_.direction(control::ToMsg(out.direction));
-    command_.velocity_rad_s(enable ? out.velocity_rad_s : 0.0F);
-    command_.activation(out.activation);
-    command_.enable(enable);
+    const translate::VelocityCommand command{out.direction, enable ? out.velocity_rad_s : 0.0,
+                                             out.activation, enable};
+    translate::ToMsg(command, command_);
     command_writer_->Write(command_, e.header().origin_time_ns());
 
-    const std::size_t inputs = coordinator_.channels().size();
-    activation_.channel_count(static_cast<std::uint8_t>(inputs));
-    for (std::size_t i = 0; i < inputs; ++i) activation_.activation()[i] = in.activation[i];
-    activation_.threshold(static_cast<float>(law_config_.intention.threshold));
-    activation_.intention(out.intention);
-    activation_.direction(control::ToMsg(out.direction));
-    activation_.calibrated(calibrated);
+    translate::Activation activation;
+    activation.channel_count = coordinator_.channels().size();
+    std::copy_n(in.activation.begin(), std::min(activation.channel_count, in.activation.size()),
+                activation.activation.begin());
+    activation.threshold = static_cast<float>(law_config_.intention.threshold);
+    activation.intention = out.intention;
+    activation.direction = out.direction;
+    activation.calibrated = calibrated;
+    translate::ToMsg(activation, activation_);
     activation_writer_->Write(activation_, e.header().origin_time_ns());
   }
 
@@ -127,28 +155,6 @@ int main(int argc, char** argv) {
                          "Calibration, activation and the velocity command from the EMG envelope.");
   // The activation path runs in Fast DDS's listener of the envelope (docs/realtime.md).
   app.UseRealtime(65, /*has_loop=*/false);
-  if (auto code = app.Parse(argc, argv)) return *code;
-  tentacle::config::ControlServiceConfig config;
-  try {
-    if (!app.config_path().empty()) tentacle::config::LoadTextFile(app.config_path(), config);
-    tentacle::config::RequireInRange(config.calibration_state_period_s(),
-                                     "calibration_state_period_s", 0, 60);
-  } catch (const std::exception& error) {
-    spdlog::error("{}", tentacle::config::InFile(app.config_path(), error.what()));
-    return 2;
-  }
-  try {
-    transport::Node node(app.NodeOptions());
-    ControlService service(config, node);
-    spdlog::info("control running on domain {}", node.domain_id());
-    while (!app.WaitFor(std::chrono::milliseconds(200))) {
-    }
-  } catch (const tentacle::config::ConfigError& error) {
-    spdlog::error("{}", error.what());
-    return 2;
-  } catch (const std::exception& error) {
-    spdlog::error("{}", error.what());
-    return 1;
-  }
-  return 0;
+  return tentacle::app::RunService<ControlService, ControlServiceConfig>(app, argc, argv,
+                                                                         CheckSettings);
 }

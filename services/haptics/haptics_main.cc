@@ -22,6 +22,7 @@
 #include "tentacle/geometry/shape.h"
 #include "tentacle/haptics/zones.h"
 #include "tentacle/haptics/zones_settings.h"
+#include "tentacle/translate/motor_state.h"
 #include "tentacle/transport/clock.h"
 #include "tentacle/transport/writer.h"
 
@@ -29,6 +30,7 @@ namespace {
 
 namespace msg = tentacle::msg;
 namespace transport = tentacle::transport;
+using tentacle::actuation::StopReason;
 
 double MonoS() { return static_cast<double>(transport::MonotonicNs()) / 1e9; }
 
@@ -36,7 +38,9 @@ class HapticsService {
  public:
   HapticsService(tentacle::app::App& app, const tentacle::config::HapticsServiceConfig& config,
                  transport::Node& node)
-      : app_(app), node_(node), config_(config),
+      : app_(app),
+        node_(node),
+        config_(config),
         zones_(tentacle::haptics::ZonesConfigFromSettings(config.zones())),
         shape_model_(tentacle::geometry::ComputeDesign(tentacle::geometry::DesignParams{})),
         points_(std::clamp<int>(static_cast<int>(config.shape_points()), 2, 64), 2) {
@@ -44,19 +48,21 @@ class HapticsService {
     state_writer_ = node.CreateWriter<msg::TactorState>(transport::topic::kTactorState);
     tentacle_writer_ = node.CreateWriter<msg::TentacleState>(transport::topic::kTentacleState);
     motor_reader_ = node.CreateReader<msg::MotorState>(
-        transport::topic::kMotorState, [this](const msg::MotorState& m, const transport::ReceiveInfo&) {
-          if (m.motor_id() != config_.coil_motor_id()) return;
+        transport::topic::kMotorState,
+        [this](const msg::MotorState& m, const transport::ReceiveInfo&) {
+          const tentacle::actuation::MotorSample motor = tentacle::translate::FromMsg(m);
+          if (motor.motor_id != config_.coil_motor_id()) return;
           std::lock_guard<std::mutex> lock(mutex_);
-          rotation_deg_ = m.rotation_deg();
+          rotation_deg_ = motor.rotation_deg;
           motor_time_s_ = MonoS();
-          stop_reason_ = m.stop_reason();
+          stop_reason_ = motor.stop_reason;
         });
   }
 
   void Run() {
     app_.EnterLoopRealtime("band update");
-    const auto period = std::chrono::nanoseconds(
-        static_cast<std::int64_t>(1e9 / config_.update_rate_hz()));
+    const auto period =
+        std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / config_.update_rate_hz()));
     auto next = std::chrono::steady_clock::now();
     double next_connect_s = 0.0;
     while (!app_.StopRequested()) {
@@ -68,7 +74,7 @@ class HapticsService {
       }
       double rotation = 0.0;
       bool fresh = false;
-      std::uint8_t stop_reason = 0;
+      StopReason stop_reason = StopReason::kNone;
       {
         std::lock_guard<std::mutex> lock(mutex_);
         rotation = rotation_deg_;
@@ -85,7 +91,8 @@ class HapticsService {
       PublishTentacle(rotation, out, stop_reason);
       next += period;
       std::this_thread::sleep_until(next);
-      if (std::chrono::steady_clock::now() > next + 10 * period) next = std::chrono::steady_clock::now();
+      if (std::chrono::steady_clock::now() > next + 10 * period)
+        next = std::chrono::steady_clock::now();
     }
     if (band_) band_->Stop();  // all off
     spdlog::info("tactors off; stopped");
@@ -116,11 +123,13 @@ class HapticsService {
     std::array<std::uint8_t, tentacle::band::kMaxTactors> levels{};
     bool changed = false;
     for (std::size_t i = 0; i < out.tactor_count && i < levels.size(); ++i) {
-      levels[i] = static_cast<std::uint8_t>(std::lround(std::clamp(out.intensity[i], 0.0F, 1.0F) * 255));
+      levels[i] =
+          static_cast<std::uint8_t>(std::lround(std::clamp(out.intensity[i], 0.0F, 1.0F) * 255));
       changed = changed || levels[i] != last_levels_[i];
     }
     command_.tactor_count(static_cast<std::uint8_t>(out.tactor_count));
-    for (std::size_t i = 0; i < 8; ++i) command_.intensity()[i] = i < out.tactor_count ? out.intensity[i] : 0.0F;
+    for (std::size_t i = 0; i < 8; ++i)
+      command_.intensity()[i] = i < out.tactor_count ? out.intensity[i] : 0.0F;
     command_.zone(static_cast<std::uint8_t>(out.zone));
     command_.onset_pulse(out.onset_active);
     command_writer_->Write(command_);
@@ -146,7 +155,8 @@ class HapticsService {
   void PublishState(const tentacle::band::BandState& s, bool connected) {
     tactor_state_.tactor_count(static_cast<std::uint8_t>(s.tactor_count));
     for (std::size_t i = 0; i < 8; ++i) {
-      tactor_state_.intensity()[i] = i < s.tactor_count ? static_cast<float>(s.intensity[i]) / 255.0F : 0.0F;
+      tactor_state_.intensity()[i] =
+          i < s.tactor_count ? static_cast<float>(s.intensity[i]) / 255.0F : 0.0F;
     }
     tactor_state_.band_connected(connected);
     tactor_state_.last_ack_time_ns(s.ack_realtime_ns);
@@ -155,15 +165,16 @@ class HapticsService {
   }
 
   void PublishTentacle(double rotation_deg, const tentacle::haptics::ZoneOutput& out,
-                       std::uint8_t stop_reason) {
+                       StopReason stop_reason) {
     const double rotation = std::max(0.0, rotation_deg);
     shape_model_.ComputeShape(rotation, points_);
     const auto& design = shape_model_.design();
     tentacle_.motor_rotation_deg(static_cast<float>(rotation_deg));
     tentacle_.zone(static_cast<std::uint8_t>(out.zone));
     tentacle_.zone_count(static_cast<std::uint8_t>(out.tactor_count));
-    tentacle_.at_max_coiling(stop_reason == 4 || rotation_deg >= design.max_motor_rotation_deg);
-    tentacle_.at_full_extension(stop_reason == 5 || rotation_deg <= 1.0);
+    tentacle_.at_max_coiling(stop_reason == StopReason::kMaxCoiling ||
+                             rotation_deg >= design.max_motor_rotation_deg);
+    tentacle_.at_full_extension(stop_reason == StopReason::kFullExtension || rotation_deg <= 1.0);
     tentacle_.cable_pull_mm(static_cast<float>(shape_model_.CableDifferenceMm(rotation) / 2.0));
     const Eigen::Index n = points_.rows();
     tentacle_.tip_x_mm(static_cast<float>(points_(n - 1, 0)));
@@ -191,7 +202,7 @@ class HapticsService {
   std::mutex mutex_;
   double rotation_deg_ = 0.0;
   double motor_time_s_ = 0.0;
-  std::uint8_t stop_reason_ = 0;
+  StopReason stop_reason_ = StopReason::kNone;
   msg::TactorCommand command_;
   msg::TactorState tactor_state_;
   msg::TentacleState tentacle_;

@@ -8,12 +8,14 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <mutex>
+#include <optional>
 
 #include <spdlog/spdlog.h>
 
 #include "session_translate.h"
-#include "tentacle/app/app.h"
+#include "tentacle/app/service.h"
 #include "tentacle/config/text_config.h"
 #include "tentacle/session/motor_log.h"
 #include "tentacle/session/summary_json.h"
@@ -39,60 +41,62 @@ std::vector<std::string> SplitCommas(const std::string& list) {
   return items;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  tentacle::app::App app("tentacle-session",
-                         "Runs a scripted session on the rig and writes its JSON summary.");
+// What the command line and the scenario give the session, read before the node exists (a bad
+// scenario or an unwritable CSV: exit 2).
+struct SessionInputs {
   std::string scenario_path, summary_path, user = "sim", wait_for = "sensing,control,actuation";
   double start_at_ns = 0;
   double timeout_s = 120;
   std::string motor_csv;
-  app.flags().AddString("scenario", "scenario file (deploy/scenarios/*.txtpb)", &scenario_path);
-  app.flags().AddString("summary-json", "write the summary here as JSON", &summary_path);
-  app.flags().AddString("user", "user name of the calibration profile", &user);
-  app.flags().AddDouble("start-at-ns", "scenario time zero, CLOCK_REALTIME ns (0: now + 3 s)",
-                        &start_at_ns);
-  app.flags().AddString("wait-for", "comma list of processes that must be alive first", &wait_for);
-  app.flags().AddDouble("timeout-s", "give up after this long", &timeout_s);
-  app.flags().AddString("motor-csv",
-                        "also record the coiling servo as CSV (t_s,current_ma,velocity [the goal],"
-                        "rotation_deg,stop_reason,present_velocity; "
-                        "tentacle-detect reads it)",
-                        &motor_csv);
-  // The session measures the loop: its readers run below every service (docs/realtime.md), so a
-  // busy machine does not make it miss what the rig did.
-  app.UseRealtime(30, /*has_loop=*/false);
-  if (auto code = app.Parse(argc, argv)) return *code;
   tentacle::config::Scenario scenario;
-  try {
-    if (scenario_path.empty()) throw std::invalid_argument("--scenario is required");
-    tentacle::config::LoadTextFile(scenario_path, scenario);
-  } catch (const std::exception& error) {
-    spdlog::error("{}", error.what());
-    return 2;
+  std::int64_t t0_ns = 0;
+  std::optional<session::MotorLog> motor_log;
+
+  // "" when the session can run, else why not.
+  std::string Prepare() {
+    try {
+      if (scenario_path.empty()) throw std::invalid_argument("--scenario is required");
+      tentacle::config::LoadTextFile(scenario_path, scenario);
+    } catch (const std::exception& error) {
+      return error.what();
+    }
+    t0_ns = start_at_ns > 0 ? static_cast<std::int64_t>(start_at_ns)
+                            : transport::RealtimeNs() + 3'000'000'000LL;
+    motor_log.emplace(t0_ns, kCoilingMotorId);
+    if (!motor_csv.empty() && !motor_log->Open(motor_csv)) {
+      return "--motor-csv: cannot write " + motor_csv;
+    }
+    return "";
   }
-  const std::int64_t t0_ns = start_at_ns > 0 ? static_cast<std::int64_t>(start_at_ns)
-                                             : transport::RealtimeNs() + 3'000'000'000LL;
-  const session::SessionPlan plan = session::PlanSession(scenario, t0_ns);
-  session::MotorLog motor_log(t0_ns, kCoilingMotorId);
-  if (!motor_csv.empty() && !motor_log.Open(motor_csv)) {
-    spdlog::error("--motor-csv: cannot write {}", motor_csv);
-    return 2;
-  }
-  session::SessionSetup setup{scenario.name(), user, plan.channels, plan.calibrates,
-                              scenario.object().present(), scenario.object().contact_motor_deg(),
-                              kCoilingMotorId,
-                              // Every bus write at 500 Hz, twice over.
-                              static_cast<std::size_t>(plan.duration_s * 1000.0)};
-  std::mutex mutex;
-  session::SessionRecorder rec(setup);
-  auto locked = [&mutex](auto&& f) {
-    std::lock_guard<std::mutex> lock(mutex);
-    return f();
-  };
-  try {
-    transport::Node node(app.NodeOptions());
+};
+
+// The session on a live rig: the readers feed the recorder, the requests follow the plan; exits
+// 0 when the rig was ready throughout, 1 when not (or it did not come up), 130 when stopped.
+class SessionService {
+ public:
+  SessionService(tentacle::app::App& app, transport::Node& node, SessionInputs& in)
+      : app_(app), node_(node), in_(in) {}
+
+  int Run() {
+    tentacle::app::App& app = app_;
+    transport::Node& node = node_;
+    const tentacle::config::Scenario& scenario = in_.scenario;
+    const std::string& user = in_.user;
+    const std::string& wait_for = in_.wait_for;
+    const std::int64_t t0_ns = in_.t0_ns;
+    session::MotorLog& motor_log = *in_.motor_log;
+    const session::SessionPlan plan = session::PlanSession(scenario, t0_ns);
+    session::SessionSetup setup{scenario.name(), user, plan.channels, plan.calibrates,
+                                scenario.object().present(), scenario.object().contact_motor_deg(),
+                                kCoilingMotorId,
+                                // Every bus write at 500 Hz, twice over.
+                                static_cast<std::size_t>(plan.duration_s * 1000.0)};
+    std::mutex mutex;
+    session::SessionRecorder rec(setup);
+    auto locked = [&mutex](auto&& f) {
+      std::lock_guard<std::mutex> lock(mutex);
+      return f();
+    };
     // Each reader translates its topic and feeds the recorder.
     auto feed = [&](auto on_sample) {
       return [&, on_sample](const auto& message, const transport::ReceiveInfo&) {
@@ -134,7 +138,7 @@ int main(int argc, char** argv) {
     // The rig must be up before the scenario starts.
     const std::vector<std::string> required = SplitCommas(wait_for);
     const auto give_up = std::chrono::steady_clock::now() +
-                         std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
+                         std::chrono::milliseconds(static_cast<int>(in_.timeout_s * 1000));
     while (!app.StopRequested()) {
       const bool all = locked([&] {
         bool up = true;
@@ -200,13 +204,41 @@ int main(int argc, char** argv) {
     const nlohmann::json json = session::ToJson(summary);
     std::printf("SUMMARY %s\n", json.dump().c_str());
     std::fflush(stdout);
-    if (!summary_path.empty()) {
-      std::ofstream out(summary_path);
+    if (!in_.summary_path.empty()) {
+      std::ofstream out(in_.summary_path);
       out << json.dump(2) << "\n";
     }
     return summary.ready ? 0 : 1;
-  } catch (const std::exception& error) {
-    spdlog::error("{}", error.what());
-    return 1;
   }
+
+ private:
+  tentacle::app::App& app_;
+  transport::Node& node_;
+  SessionInputs& in_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  tentacle::app::App app("tentacle-session",
+                         "Runs a scripted session on the rig and writes its JSON summary.");
+  SessionInputs in;
+  app.flags().AddString("scenario", "scenario file (deploy/scenarios/*.txtpb)", &in.scenario_path);
+  app.flags().AddString("summary-json", "write the summary here as JSON", &in.summary_path);
+  app.flags().AddString("user", "user name of the calibration profile", &in.user);
+  app.flags().AddDouble("start-at-ns", "scenario time zero, CLOCK_REALTIME ns (0: now + 3 s)",
+                        &in.start_at_ns);
+  app.flags().AddString("wait-for", "comma list of processes that must be alive first",
+                        &in.wait_for);
+  app.flags().AddDouble("timeout-s", "give up after this long", &in.timeout_s);
+  app.flags().AddString("motor-csv",
+                        "also record the coiling servo as CSV (t_s,current_ma,velocity [the goal],"
+                        "rotation_deg,stop_reason,present_velocity; "
+                        "tentacle-detect reads it)",
+                        &in.motor_csv);
+  // The session measures the loop: its readers run below every service (docs/realtime.md), so a
+  // busy machine does not make it miss what the rig did.
+  app.UseRealtime(30, /*has_loop=*/false);
+  return tentacle::app::RunServiceWithoutConfig<SessionService>(
+      app, argc, argv, [&in] { return in.Prepare(); }, std::ref(in));
 }

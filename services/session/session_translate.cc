@@ -1,26 +1,32 @@
-// IDL -> plain samples for tentacle-session (session_translate.h).
+// The rig's messages to libs/session's samples (session_translate.h): each goes through the
+// topic's translator in libs/translate, and the session keeps the fields it measures.
 #include "session_translate.h"
 
 #include <algorithm>
-#include <iterator>
+
+#include "tentacle/translate/activation.h"
+#include "tentacle/translate/calibration.h"
+#include "tentacle/translate/motor_state.h"
 
 namespace tentacle::session {
 
 ActivationSample FromMsg(const msg::Activation& a) {
-  return {a.intention(), a.calibrated(), a.header().origin_time_ns()};
+  const translate::Activation plain = translate::FromMsg(a);
+  return {plain.intention, plain.calibrated, a.header().origin_time_ns()};
 }
 
 MotorSample FromMsg(const msg::MotorState& m) {
+  const actuation::MotorSample plain = translate::FromMsg(m);
   MotorSample s;
-  s.motor_id = m.motor_id();
-  s.bus_time_ns = m.bus_time_ns();
-  s.goal_write_time_ns = m.goal_write_time_ns();
+  s.motor_id = plain.motor_id;
+  s.bus_time_ns = plain.bus_time_ns;
+  s.goal_write_time_ns = plain.goal_write_time_ns;
   s.origin_time_ns = m.header().origin_time_ns();
-  s.goal_velocity_rad_s = m.goal_velocity_rad_s();
-  s.velocity_rad_s = m.velocity_rad_s();
-  s.current_ma = m.current_ma();
-  s.rotation_deg = m.rotation_deg();
-  s.stop_reason = static_cast<int>(m.stop_reason());
+  s.goal_velocity_rad_s = plain.goal_velocity_rad_s;
+  s.velocity_rad_s = plain.velocity_rad_s;
+  s.current_ma = plain.current_ma;
+  s.rotation_deg = plain.rotation_deg;
+  s.stop_reason = static_cast<int>(plain.stop_reason);  // the motor CSV's number
   return s;
 }
 
@@ -36,32 +42,36 @@ TactorSample FromMsg(const msg::TactorState& s) {
 }
 
 CalibrationSample FromMsg(const msg::CalibrationState& s) {
-  // In the IDL's order; a value beyond it (a newer control) reads as idle.
+  const calibration::CalibrationStatus status = translate::FromMsg(s);
+  // In the same order (calibration::Phase lists the IDL's).
   constexpr CalibrationPhase kPhases[] = {CalibrationPhase::kIdle, CalibrationPhase::kRest,
                                           CalibrationPhase::kContraction, CalibrationPhase::kDone,
                                           CalibrationPhase::kRejected};
-  const auto phase = static_cast<std::size_t>(s.phase());
-  return {phase < std::size(kPhases) ? kPhases[phase] : CalibrationPhase::kIdle, s.channel(),
-          s.user().to_string(), s.ready(), s.reason().to_string()};
+  return {kPhases[static_cast<std::size_t>(status.phase)], status.channel, status.user,
+          status.ready, status.reason};
 }
 
 msg::CalibrationRequest StartRequest(const CalibrationStep& step, const std::string& user) {
-  msg::CalibrationRequest request;
-  request.command(msg::CALIBRATION_START);
-  request.method(msg::CALIBRATION_MVC);
-  request.user(user);
-  request.channel(static_cast<std::uint8_t>(step.channel));
-  request.rest_duration_s(static_cast<float>(step.rest_duration_s));
-  request.contraction_duration_s(static_cast<float>(step.contraction_duration_s));
-  request.reference_activation(1.0F);
-  return request;
+  calibration::Request request;
+  request.command = calibration::Command::kStart;
+  request.method = calibration::Method::kMvc;
+  request.user = user;
+  request.channel = static_cast<std::uint32_t>(step.channel);
+  request.rest_duration_s = step.rest_duration_s;
+  request.contraction_duration_s = step.contraction_duration_s;
+  request.reference_activation = 1.0;
+  msg::CalibrationRequest out;
+  translate::ToMsg(request, out);
+  return out;
 }
 
 msg::CalibrationRequest LoadRequest(const std::string& user) {
-  msg::CalibrationRequest request;
-  request.command(msg::CALIBRATION_LOAD);
-  request.user(user);
-  return request;
+  calibration::Request request;
+  request.command = calibration::Command::kLoad;
+  request.user = user;
+  msg::CalibrationRequest out;
+  translate::ToMsg(request, out);
+  return out;
 }
 
 }  // namespace tentacle::session

@@ -1,5 +1,5 @@
-// tentacle-session's edge: the rig's IDL types to libs/session's plain samples, and the
-// calibration requests the session sends, in one place each.
+// tentacle-session's edge: the rig's IDL types to libs/session's plain samples (through the
+// topics' translators in libs/translate), and the calibration requests the session sends.
 #pragma once
 
 #include <string>

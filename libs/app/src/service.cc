@@ -21,15 +21,14 @@ std::optional<int> LoadConfig(const App& app, google::protobuf::Message& config,
   return std::nullopt;
 }
 
-int RunWithNode(App& app, const std::function<void(transport::Node&)>& serve) {
+int RunWithNode(App& app, const std::function<int(transport::Node&)>& serve) {
   try {
     transport::Node node(app.NodeOptions());
-    serve(node);
+    return serve(node);
   } catch (const std::exception& error) {
     spdlog::error("{}", error.what());
     return kExitFailure;
   }
-  return 0;
 }
 
 }  // namespace tentacle::app

@@ -24,7 +24,7 @@
 // transport::Node&); one without a config file from (App&, transport::Node&, its options). A
 // service with a `void Run()` runs in it and returns from it once app.StopRequested() (or when it
 // is done); one without (its work happens in the node's listeners) lives until the stop is
-// requested.
+// requested. A service whose Run() returns an int exits with it (the session's verdict).
 #pragma once
 
 #include <chrono>
@@ -53,8 +53,8 @@ std::optional<int> LoadConfig(const App& app, google::protobuf::Message& config,
                               const std::function<void()>& validate);
 
 /// Creates the node from app.NodeOptions(), calls `serve` with it, and ends the node; an
-/// exception from either is logged and gives kExitFailure, else 0.
-int RunWithNode(App& app, const std::function<void(transport::Node&)>& serve);
+/// exception from either is logged and gives kExitFailure, else what `serve` returned.
+int RunWithNode(App& app, const std::function<int(transport::Node&)>& serve);
 
 namespace internal {
 
@@ -64,13 +64,18 @@ template <typename Service>
 struct HasRun<Service, std::void_t<decltype(std::declval<Service&>().Run())>> : std::true_type {};
 
 template <typename Service>
-void Serve(App& app, Service& service) {
+int Serve(App& app, Service& service) {
   if constexpr (HasRun<Service>::value) {
-    service.Run();
+    if constexpr (std::is_same_v<decltype(service.Run()), int>) {
+      return service.Run();
+    } else {
+      service.Run();
+    }
   } else {
     while (!app.WaitFor(std::chrono::milliseconds(200))) {
     }
   }
+  return 0;
 }
 
 }  // namespace internal
@@ -90,10 +95,10 @@ int RunService(App& app, int argc, const char* const* argv,
   return RunWithNode(app, [&](transport::Node& node) {
     if constexpr (std::is_constructible_v<Service, App&, const Config&, transport::Node&>) {
       Service service(app, config, node);
-      internal::Serve(app, service);
+      return internal::Serve(app, service);
     } else {
       Service service(config, node);
-      internal::Serve(app, service);
+      return internal::Serve(app, service);
     }
   });
 }
@@ -113,7 +118,7 @@ int RunServiceWithoutConfig(App& app, int argc, const char* const* argv,
   }
   return RunWithNode(app, [&](transport::Node& node) {
     Service service(app, node, args...);
-    internal::Serve(app, service);
+    return internal::Serve(app, service);
   });
 }
 
