@@ -114,7 +114,8 @@ class ControlService {
     in.rotation_deg = motor_seen_ ? rotation_deg_ : 0.0;
     const control::VelocityOutput out = law_.Update(in);
     const bool enable = calibrated && !coordinator_.calibrating() && motor_seen_;
-    const translate::VelocityCommand command{out.direction, enable ? out.velocity_rad_s : 0.0,
+    const translate::VelocityCommand command{out.direction,
+                                             enable ? static_cast<double>(out.velocity_rad_s) : 0.0,
                                              out.activation, enable};
     translate::ToMsg(command, command_);
     command_writer_->Write(command_, e.header().origin_time_ns());

@@ -13,6 +13,8 @@
 #include "tentacle/config/text_config.h"
 #include "tentacle/detection/contact_detector.h"
 #include "tentacle/detection/contact_detector_settings.h"
+#include "tentacle/translate/contact.h"
+#include "tentacle/translate/motor_state.h"
 #include "tentacle/transport/clock.h"
 #include "tentacle/transport/writer.h"
 
@@ -21,6 +23,7 @@ namespace {
 namespace msg = tentacle::msg;
 namespace transport = tentacle::transport;
 namespace detection = tentacle::detection;
+namespace translate = tentacle::translate;
 
 class DetectionService {
  public:
@@ -42,58 +45,62 @@ class DetectionService {
   }
 
  private:
-  void OnMotorState(const msg::MotorState& m) {
+  void OnMotorState(const msg::MotorState& state) {
+    const tentacle::actuation::MotorSample m = translate::FromMsg(state);
     std::lock_guard<std::mutex> lock(mutex_);
-    auto it = watched_.find(m.motor_id());
-    if (it == watched_.end() || m.bus_time_ns() == 0) return;
+    auto it = watched_.find(m.motor_id);
+    if (it == watched_.end() || m.bus_time_ns == 0) return;
     detection::ContactDetector& detector = it->second;
-    const double t_s = static_cast<double>(m.bus_time_ns() - start_ns_) / 1e9;
+    const double t_s = static_cast<double>(m.bus_time_ns - start_ns_) / 1e9;
     const auto before = detector.phase();
     const auto gaps_before = detector.gaps();
     // The goal velocity, not the present one: a stalled tentacle slows down just as the contact
     // is being confirmed, which must not end the motion.
     // The coiling servo's goal is positive while coiling (the actuation sign convention).
-    const double goal = m.goal_velocity_rad_s();
+    const double goal = m.goal_velocity_rad_s;
     // The present velocity models the current the motion itself needs (motion compensation).
-    auto hit = detector.Update(t_s, m.current_ma(), coil_only_ && goal < 0 ? 0.0 : goal,
-                               m.velocity_rad_s());
+    auto hit =
+        detector.Update(t_s, m.current_ma, coil_only_ && goal < 0 ? 0.0 : goal, m.velocity_rad_s);
     if (detector.gaps() != gaps_before) {
-      spdlog::debug("servo {}: no motor state for more than {} s; detector restarted", m.motor_id(),
+      spdlog::debug("servo {}: no motor state for more than {} s; detector restarted", m.motor_id,
                     detector_config_.max_gap_s);
     }
     if (detector.phase() != before) {
-      spdlog::debug("servo {} at {:.0f} deg: {} -> {} (mu {:.0f}, sigma {:.0f}, threshold {:.0f} "
-                    "mA/s; slope {:.0f} mA/s, current {:.0f} mA)",
-                    m.motor_id(), m.rotation_deg(), detection::PhaseName(before),
-                    detection::PhaseName(detector.phase()), detector.mean_ma_s(),
-                    detector.std_ma_s(), detector.threshold_ma_s(), detector.slope_ma_s(),
-                    detector.filtered_ma());
+      spdlog::debug(
+          "servo {} at {:.0f} deg: {} -> {} (mu {:.0f}, sigma {:.0f}, threshold {:.0f} "
+          "mA/s; slope {:.0f} mA/s, current {:.0f} mA)",
+          m.motor_id, m.rotation_deg, detection::PhaseName(before),
+          detection::PhaseName(detector.phase()), detector.mean_ma_s(), detector.std_ma_s(),
+          detector.threshold_ma_s(), detector.slope_ma_s(), detector.filtered_ma());
     }
     if (hit) {
-      event_.kind(msg::CONTACT_DETECTED);
-      event_.motor_id(m.motor_id());
-      event_.detection_time_ns(m.bus_time_ns());
-      event_.slope_ma_s(static_cast<float>(hit->slope_ma_s));
-      event_.threshold_ma_s(static_cast<float>(hit->threshold_ma_s));
-      event_.baseline_mean_ma_s(static_cast<float>(hit->mean_ma_s));
-      event_.baseline_std_ma_s(static_cast<float>(hit->std_ma_s));
-      event_.motor_rotation_deg(m.rotation_deg());
-      writer_->Write(event_, m.header().origin_time_ns());
-      spdlog::info("contact on servo {} at {:.0f} deg: slope {:.0f} mA/s over threshold {:.0f} "
-                   "(mu {:.0f}, sigma {:.0f})",
-                   m.motor_id(), m.rotation_deg(), hit->slope_ma_s, hit->threshold_ma_s,
-                   hit->mean_ma_s, hit->std_ma_s);
+      event_ = {translate::ContactKind::kDetected,
+                m.motor_id,
+                m.bus_time_ns,
+                hit->slope_ma_s,
+                hit->threshold_ma_s,
+                hit->mean_ma_s,
+                hit->std_ma_s,
+                m.rotation_deg};
+      translate::ToMsg(event_, event_msg_);
+      writer_->Write(event_msg_, state.header().origin_time_ns());
+      spdlog::info(
+          "contact on servo {} at {:.0f} deg: slope {:.0f} mA/s over threshold {:.0f} "
+          "(mu {:.0f}, sigma {:.0f})",
+          m.motor_id, m.rotation_deg, hit->slope_ma_s, hit->threshold_ma_s, hit->mean_ma_s,
+          hit->std_ma_s);
     }
     // A sample after a gap can complete the detection on the points inside the gap and then end
     // the motion, so a detection and its release may come from the same sample.
     const bool was_detected = hit || before == detection::Phase::kDetected;
     if (was_detected && detector.phase() != detection::Phase::kDetected) {
-      event_.kind(msg::CONTACT_RELEASED);
-      event_.motor_id(m.motor_id());
-      event_.detection_time_ns(m.bus_time_ns());
-      event_.motor_rotation_deg(m.rotation_deg());
-      writer_->Write(event_);
-      spdlog::info("motion of servo {} ended: contact released", m.motor_id());
+      event_.kind = translate::ContactKind::kReleased;
+      event_.motor_id = m.motor_id;
+      event_.detection_time_ns = m.bus_time_ns;
+      event_.motor_rotation_deg = m.rotation_deg;
+      translate::ToMsg(event_, event_msg_);
+      writer_->Write(event_msg_);
+      spdlog::info("motion of servo {} ended: contact released", m.motor_id);
     }
   }
 
@@ -102,7 +109,8 @@ class DetectionService {
   std::map<std::uint8_t, detection::ContactDetector> watched_;
   std::int64_t start_ns_ = 0;
   std::mutex mutex_;
-  msg::ContactEvent event_;
+  translate::ContactEvent event_;  // a release keeps the detection's slope and baseline
+  msg::ContactEvent event_msg_;
   std::unique_ptr<transport::Writer<msg::ContactEvent>> writer_;
   std::unique_ptr<transport::Reader<msg::MotorState>> reader_;
 };

@@ -23,6 +23,7 @@
 #include "tentacle/haptics/zones.h"
 #include "tentacle/haptics/zones_settings.h"
 #include "tentacle/translate/motor_state.h"
+#include "tentacle/translate/tactor.h"
 #include "tentacle/transport/clock.h"
 #include "tentacle/transport/writer.h"
 
@@ -127,11 +128,13 @@ class HapticsService {
           static_cast<std::uint8_t>(std::lround(std::clamp(out.intensity[i], 0.0F, 1.0F) * 255));
       changed = changed || levels[i] != last_levels_[i];
     }
-    command_.tactor_count(static_cast<std::uint8_t>(out.tactor_count));
-    for (std::size_t i = 0; i < 8; ++i)
-      command_.intensity()[i] = i < out.tactor_count ? out.intensity[i] : 0.0F;
-    command_.zone(static_cast<std::uint8_t>(out.zone));
-    command_.onset_pulse(out.onset_active);
+    tentacle::translate::TactorCommand command;
+    command.tactor_count = out.tactor_count;
+    std::copy_n(out.intensity.begin(), std::min(out.intensity.size(), command.intensity.size()),
+                command.intensity.begin());
+    command.zone = static_cast<std::uint8_t>(out.zone);
+    command.onset_pulse = out.onset_active;
+    tentacle::translate::ToMsg(command, command_);
     command_writer_->Write(command_);
     if (!band_) return;
     try {
@@ -153,13 +156,14 @@ class HapticsService {
   }
 
   void PublishState(const tentacle::band::BandState& s, bool connected) {
-    tactor_state_.tactor_count(static_cast<std::uint8_t>(s.tactor_count));
-    for (std::size_t i = 0; i < 8; ++i) {
-      tactor_state_.intensity()[i] =
-          i < s.tactor_count ? static_cast<float>(s.intensity[i]) / 255.0F : 0.0F;
+    tentacle::translate::TactorState state;
+    state.tactor_count = s.tactor_count;
+    for (std::size_t i = 0; i < s.tactor_count && i < state.intensity.size(); ++i) {
+      state.intensity[i] = static_cast<float>(s.intensity[i]) / 255.0F;
     }
-    tactor_state_.band_connected(connected);
-    tactor_state_.last_ack_time_ns(s.ack_realtime_ns);
+    state.band_connected = connected;
+    state.last_ack_time_ns = s.ack_realtime_ns;
+    tentacle::translate::ToMsg(state, tactor_state_);
     state_writer_->Write(tactor_state_);
     last_state_s_ = MonoS();
   }

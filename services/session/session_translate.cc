@@ -6,7 +6,9 @@
 
 #include "tentacle/translate/activation.h"
 #include "tentacle/translate/calibration.h"
+#include "tentacle/translate/contact.h"
 #include "tentacle/translate/motor_state.h"
+#include "tentacle/translate/tactor.h"
 
 namespace tentacle::session {
 
@@ -31,13 +33,15 @@ MotorSample FromMsg(const msg::MotorState& m) {
 }
 
 ContactSample FromMsg(const msg::ContactEvent& c) {
-  return {c.kind() == msg::CONTACT_DETECTED, c.detection_time_ns()};
+  const translate::ContactEvent plain = translate::FromMsg(c);
+  return {plain.kind == translate::ContactKind::kDetected, plain.detection_time_ns};
 }
 
 TactorSample FromMsg(const msg::TactorState& s) {
+  const translate::TactorState plain = translate::FromMsg(s);
   TactorSample out;
-  out.count = std::min<std::size_t>(s.tactor_count(), out.intensity.size());
-  for (std::size_t i = 0; i < out.count; ++i) out.intensity[i] = s.intensity()[i];
+  out.count = std::min(plain.tactor_count, out.intensity.size());
+  std::copy_n(plain.intensity.begin(), out.count, out.intensity.begin());
   return out;
 }
 

@@ -1,1 +1,1 @@
-tentacle_cc_binary(NAME tentaclectl SRCS tentaclectl_main.cc DEPS tentacle::app)
+tentacle_cc_binary(NAME tentaclectl SRCS tentaclectl_main.cc DEPS tentacle::app tentacle::translate)

@@ -20,27 +20,35 @@
 #include <spdlog/spdlog.h>
 
 #include "tentacle/app/app.h"
+#include "tentacle/translate/calibration.h"
 #include "tentacle/transport/writer.h"
 
 namespace {
 
 namespace msg = tentacle::msg;
 namespace transport = tentacle::transport;
+namespace translate = tentacle::translate;
+using tentacle::calibration::Phase;
 
 struct StateBox {
   std::mutex mutex;
   std::condition_variable changed;
-  std::optional<msg::CalibrationState> state;
+  std::optional<tentacle::calibration::CalibrationStatus> state;
   std::uint64_t version = 0;
 };
 
-const char* PhaseName(msg::CalibrationPhase phase) {
+const char* PhaseName(Phase phase) {
   switch (phase) {
-    case msg::PHASE_IDLE: return "idle";
-    case msg::PHASE_REST: return "rest";
-    case msg::PHASE_CONTRACTION: return "contraction";
-    case msg::PHASE_DONE: return "done";
-    case msg::PHASE_REJECTED: return "rejected";
+    case Phase::kIdle:
+      return "idle";
+    case Phase::kRest:
+      return "rest";
+    case Phase::kContraction:
+      return "contraction";
+    case Phase::kDone:
+      return "done";
+    case Phase::kRejected:
+      return "rejected";
   }
   return "?";
 }
@@ -58,12 +66,11 @@ std::optional<ControlLink> Connect(transport::Node& node, StateBox& box) {
       transport::topic::kCalibrationState,
       [&box](const msg::CalibrationState& s, const transport::ReceiveInfo&) {
         std::lock_guard<std::mutex> lock(box.mutex);
-        box.state = s;
+        box.state = translate::FromMsg(s);
         ++box.version;
         box.changed.notify_all();
       });
-  link.writer =
-      node.CreateWriter<msg::CalibrationRequest>(transport::topic::kCalibrationRequest);
+  link.writer = node.CreateWriter<msg::CalibrationRequest>(transport::topic::kCalibrationRequest);
   if (!link.writer->WaitForMatched(1, std::chrono::seconds(10)) ||
       !link.reader->WaitForMatched(1, std::chrono::seconds(10))) {
     spdlog::error("tentacle-control does not answer on domain {} (is the rig running?)",
@@ -85,20 +92,22 @@ int Load(transport::Node& node, const std::string& user) {
   box.changed.wait_for(lock, std::chrono::seconds(1), [&] { return box.version > 0; });
   const std::uint64_t before = box.version;
   lock.unlock();
+  tentacle::calibration::Request load;
+  load.command = tentacle::calibration::Command::kLoad;
+  load.user = user;
   msg::CalibrationRequest request;
-  request.command(msg::CALIBRATION_LOAD);
-  request.user(user);
+  translate::ToMsg(load, request);
   writer->Write(request);
   lock.lock();
   const bool answered = box.changed.wait_for(lock, std::chrono::seconds(5), [&] {
-    return box.version > before && box.state && box.state->user().to_string() == user;
+    return box.version > before && box.state && box.state->user == user;
   });
   if (!answered) {
     spdlog::error("tentacle-control did not answer the request to load the profiles of {}", user);
     return 1;
   }
-  if (!box.state->ready()) {
-    spdlog::error("tentacle-control has no usable profile: {}", box.state->reason().to_string());
+  if (!box.state->ready) {
+    spdlog::error("tentacle-control has no usable profile: {}", box.state->reason);
     return 1;
   }
   std::printf("tentacle-control uses the stored profiles of %s\n", user.c_str());
@@ -126,14 +135,16 @@ int Calibrate(tentacle::app::App& app, transport::Node& node, const std::string&
     std::string line;
     std::getline(std::cin, line);
   }
+  tentacle::calibration::Request start;
+  start.command = tentacle::calibration::Command::kStart;
+  start.method = rvc ? tentacle::calibration::Method::kRvc : tentacle::calibration::Method::kMvc;
+  start.user = user;
+  start.channel = static_cast<std::uint32_t>(channel);
+  start.rest_duration_s = rest_s;
+  start.contraction_duration_s = contraction_s;
+  start.reference_activation = reference_activation;
   msg::CalibrationRequest request;
-  request.command(msg::CALIBRATION_START);
-  request.method(rvc ? msg::CALIBRATION_RVC : msg::CALIBRATION_MVC);
-  request.user(user);
-  request.channel(static_cast<std::uint8_t>(channel));
-  request.rest_duration_s(static_cast<float>(rest_s));
-  request.contraction_duration_s(static_cast<float>(contraction_s));
-  request.reference_activation(static_cast<float>(reference_activation));
+  translate::ToMsg(start, request);
   std::uint64_t seen = 0;
   {
     std::lock_guard<std::mutex> lock(box.mutex);
@@ -143,7 +154,7 @@ int Calibrate(tentacle::app::App& app, transport::Node& node, const std::string&
   const auto deadline =
       std::chrono::steady_clock::now() +
       std::chrono::milliseconds(static_cast<int>((rest_s + contraction_s + 10) * 1000));
-  msg::CalibrationPhase last_phase = msg::PHASE_IDLE;
+  Phase last_phase = Phase::kIdle;
   int last_second = -1;
   bool started = false;
   while (!app.StopRequested()) {
@@ -155,36 +166,36 @@ int Calibrate(tentacle::app::App& app, transport::Node& node, const std::string&
     }
     if (box.version == seen || !box.state) continue;
     seen = box.version;
-    const msg::CalibrationState s = *box.state;
+    const tentacle::calibration::CalibrationStatus s = *box.state;
     lock.unlock();
-    if (s.user().to_string() != user && s.phase() != msg::PHASE_REJECTED) continue;
-    if (s.phase() == msg::PHASE_REST || s.phase() == msg::PHASE_CONTRACTION) started = true;
-    if (s.phase() != last_phase) {
-      if (s.phase() == msg::PHASE_REST) std::printf("REST - relax...\n");
-      if (s.phase() == msg::PHASE_CONTRACTION) {
+    if (s.user != user && s.phase != Phase::kRejected) continue;
+    if (s.phase == Phase::kRest || s.phase == Phase::kContraction) started = true;
+    if (s.phase != last_phase) {
+      if (s.phase == Phase::kRest) std::printf("REST - relax...\n");
+      if (s.phase == Phase::kContraction) {
         std::printf("\nCONTRACT NOW%s\n", rvc ? " (hold the reference)" : " - as hard as you can!");
       }
-      last_phase = s.phase();
+      last_phase = s.phase;
       last_second = -1;
     }
-    if (s.phase() == msg::PHASE_REST || s.phase() == msg::PHASE_CONTRACTION) {
-      const int second = static_cast<int>(std::ceil(s.phase_remaining_s()));
+    if (s.phase == Phase::kRest || s.phase == Phase::kContraction) {
+      const int second = static_cast<int>(std::ceil(s.phase_remaining_s));
       if (second != last_second) {
         std::printf(" %d", second);
         std::fflush(stdout);
         last_second = second;
       }
-    } else if (s.phase() == msg::PHASE_DONE && started) {
-      std::printf("\nAccepted: rest level %.1f, %s level %.1f (ADC counts of the envelope). The "
-                  "profile is stored and in use.\n",
-                  static_cast<double>(s.rest_level()), rvc ? "reference" : "MVC",
-                  static_cast<double>(s.reference_level()));
+    } else if (s.phase == Phase::kDone && started) {
+      std::printf(
+          "\nAccepted: rest level %.1f, %s level %.1f (ADC counts of the envelope). The "
+          "profile is stored and in use.\n",
+          s.rest_level, rvc ? "reference" : "MVC", s.reference_level);
       return 0;
-    } else if (s.phase() == msg::PHASE_REJECTED) {
-      std::printf("\nRejected: %s\n", s.reason().c_str());
+    } else if (s.phase == Phase::kRejected) {
+      std::printf("\nRejected: %s\n", s.reason.c_str());
       return 1;
     } else {
-      spdlog::debug("phase {}", PhaseName(s.phase()));
+      spdlog::debug("phase {}", PhaseName(s.phase));
     }
   }
   return 130;
@@ -229,8 +240,8 @@ int main(int argc, char** argv) {
     options.publish_health = false;
     transport::Node node(options);
     if (positional[0] == "load") return Load(node, user);
-    return Calibrate(app, node, user, method, channel, rest_s, contraction_s,
-                     reference_activation, yes);
+    return Calibrate(app, node, user, method, channel, rest_s, contraction_s, reference_activation,
+                     yes);
   } catch (const std::exception& error) {
     spdlog::error("{}", error.what());
     return 1;
