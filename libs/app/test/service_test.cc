@@ -48,6 +48,13 @@ struct RunningService {
   static inline int runs_seen_ = 0;
 };
 
+// Its Run() returns the exit status (a session's verdict).
+struct VerdictService {
+  VerdictService(App&, transport::Node&, const int& verdict) : verdict_(verdict) {}
+  int Run() { return verdict_; }
+  const int& verdict_;
+};
+
 std::string Write(const std::string& name, const std::string& text) {
   const std::string path = ::testing::TempDir() + "/service_test_" + name + ".txtpb";
   std::ofstream(path) << text;
@@ -148,6 +155,11 @@ TEST(RunService, RunsOnANodeAndStopsCleanlyOrFailsWithOne) {
   const int runs = 7;
   EXPECT_EQ(RunServiceWithoutConfig<RunningService>(runner, 5, run_argv, {}, runs), 0);
   EXPECT_EQ(RunningService::runs_seen_, 7) << "the options reach the service";
+
+  App judge("tentacle-test-verdict", "a test service");
+  const char* judge_argv[] = {"tentacle-test-verdict", "--domain", "96", "--transport", "loopback"};
+  const int verdict = 3;
+  EXPECT_EQ(RunServiceWithoutConfig<VerdictService>(judge, 5, judge_argv, {}, verdict), 3);
 }
 
 }  // namespace
