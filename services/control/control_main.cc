@@ -19,6 +19,7 @@
 #include "tentacle/control/velocity_law_settings.h"
 #include "tentacle/translate/activation.h"
 #include "tentacle/translate/calibration.h"
+#include "tentacle/translate/emg.h"
 #include "tentacle/translate/motor_state.h"
 #include "tentacle/translate/velocity_command.h"
 #include "tentacle/transport/clock.h"
@@ -106,9 +107,9 @@ class ControlService {
     std::lock_guard<std::mutex> lock(mutex_);
     control::VelocityInput in;
     in.time_s = static_cast<double>(transport::MonotonicNs()) / 1e9;
-    coordinator_.OnEnvelope(e.envelope().data(), e.saturated().data(),
-                            std::min<std::size_t>(e.channel_count(), e.envelope().size()),
-                            in.time_s, in.activation.data());
+    const translate::EmgEnvelope envelope = translate::FromMsg(e);
+    coordinator_.OnEnvelope(envelope.envelope.data(), envelope.saturated.data(),
+                            envelope.channel_count, in.time_s, in.activation.data());
     const bool calibrated = coordinator_.calibrated();
     // No motion while calibrating, and none before actuation reports where the tentacle is.
     in.rotation_deg = motor_seen_ ? rotation_deg_ : 0.0;

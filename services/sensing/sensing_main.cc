@@ -5,6 +5,7 @@
 //
 // Lifecycle: UNCONNECTED (port closed; retried every reconnect_period_s) -> STREAMING. A board
 // that goes silent or disappears is logged with the reason, and sensing reconnects.
+#include <algorithm>
 #include <cmath>
 
 #include <spdlog/spdlog.h>
@@ -15,6 +16,7 @@
 #include "tentacle/config/sensing_service.pb.h"
 #include "tentacle/config/text_config.h"
 #include "tentacle/emg/emg_chain.h"
+#include "tentacle/translate/emg.h"
 #include "tentacle/transport/clock.h"
 #include "tentacle/transport/writer.h"
 
@@ -22,6 +24,7 @@ namespace {
 
 namespace msg = tentacle::msg;
 namespace transport = tentacle::transport;
+namespace translate = tentacle::translate;
 
 tentacle::emg::EmgChainConfig ChainConfig(const tentacle::config::EmgChainSettings& s,
                                           double sample_rate_hz) {
@@ -38,8 +41,9 @@ tentacle::emg::EmgChainConfig ChainConfig(const tentacle::config::EmgChainSettin
   if (s.has_notch_harmonics()) c.notch_harmonics = s.notch_harmonics();
   if (s.has_envelope()) {
     auto kind = tentacle::emg::ParseEnvelopeKind(s.envelope() == "rms" ? "rms" : s.envelope());
-    if (!kind) throw tentacle::config::ConfigError("chain.envelope: '" + s.envelope() +
-                                                   "' is not rms or lowpass");
+    if (!kind)
+      throw tentacle::config::ConfigError("chain.envelope: '" + s.envelope() +
+                                          "' is not rms or lowpass");
     c.envelope = *kind;
   }
   if (s.has_envelope_lowpass_hz()) c.envelope_lowpass_hz = s.envelope_lowpass_hz();
@@ -78,8 +82,8 @@ class SensingService {
                       config_.reconnect_period_s());
         chain_.reset();
         node_.SetLifecycle("UNCONNECTED");
-        app_.WaitFor(std::chrono::milliseconds(
-            static_cast<int>(config_.reconnect_period_s() * 1000)));
+        app_.WaitFor(
+            std::chrono::milliseconds(static_cast<int>(config_.reconnect_period_s() * 1000)));
       }
     }
   }
@@ -87,8 +91,8 @@ class SensingService {
  private:
   void Stream(tentacle::board::BoardReader& reader) {
     tentacle::board::Frame frame;
-    std::array<double, msg::kMaxEmgChannels> input{};
-    std::array<tentacle::emg::EmgSample, msg::kMaxEmgChannels> output{};
+    std::array<double, translate::kMaxEmgChannels> input{};
+    std::array<tentacle::emg::EmgSample, translate::kMaxEmgChannels> output{};
     std::uint64_t lost_reported = 0;
     while (!app_.StopRequested()) {
       if (!reader.Read(frame, std::chrono::milliseconds(100))) continue;
@@ -101,16 +105,17 @@ class SensingService {
         spdlog::info("{} channel(s) at {} Hz, {}-bit ADC", channels, rate_hz_, h.adc_bits);
       }
       const std::uint32_t full_scale = (1u << h.adc_bits) - 1u;
-      raw_.board_sequence(h.seq);
-      raw_.sample_rate_hz(static_cast<std::uint16_t>(rate_hz_));
-      raw_.channel_count(static_cast<std::uint8_t>(channels));
-      raw_.samples_per_channel(static_cast<std::uint8_t>(h.samples_per_channel));
-      raw_.adc_bits(static_cast<std::uint8_t>(h.adc_bits));
-      const std::size_t n = std::min<std::size_t>(frame.sample_count(), msg::kMaxEmgFrameValues);
-      for (std::size_t i = 0; i < n; ++i) raw_.samples_raw()[i] = frame.samples[i];
-      raw_writer_->Write(raw_, arrival_ns);
+      raw_.board_sequence = h.seq;
+      raw_.sample_rate_hz = static_cast<std::uint16_t>(rate_hz_);
+      raw_.channel_count = channels;
+      raw_.samples_per_channel = static_cast<std::size_t>(h.samples_per_channel);
+      raw_.adc_bits = static_cast<std::uint8_t>(h.adc_bits);
+      const std::size_t n = std::min(frame.sample_count(), raw_.samples_raw.size());
+      std::copy_n(frame.samples.begin(), n, raw_.samples_raw.begin());
+      translate::ToMsg(raw_, raw_msg_);
+      raw_writer_->Write(raw_msg_, arrival_ns);
       for (int s = 0; s < h.samples_per_channel; ++s) {
-        bool saturated[msg::kMaxEmgChannels] = {};
+        bool saturated[translate::kMaxEmgChannels] = {};
         for (std::size_t c = 0; c < channels; ++c) {
           const std::uint16_t v = frame.sample(s, static_cast<int>(c));
           input[c] = v;
@@ -118,14 +123,15 @@ class SensingService {
         }
         chain_->Process(input.data(), output.data());
         // One envelope sample per board sample: at 1 kHz with one sample per frame, per frame.
-        envelope_.sample_rate_hz(static_cast<std::uint16_t>(rate_hz_));
-        envelope_.channel_count(static_cast<std::uint8_t>(channels));
+        envelope_.sample_rate_hz = static_cast<std::uint16_t>(rate_hz_);
+        envelope_.channel_count = channels;
         for (std::size_t c = 0; c < channels; ++c) {
-          envelope_.filtered()[c] = static_cast<float>(output[c].filtered);
-          envelope_.envelope()[c] = static_cast<float>(output[c].envelope);
-          envelope_.saturated()[c] = saturated[c];
+          envelope_.filtered[c] = static_cast<float>(output[c].filtered);
+          envelope_.envelope[c] = static_cast<float>(output[c].envelope);
+          envelope_.saturated[c] = saturated[c];
         }
-        envelope_writer_->Write(envelope_, arrival_ns);
+        translate::ToMsg(envelope_, envelope_msg_);
+        envelope_writer_->Write(envelope_msg_, arrival_ns);
       }
       if (reader.stats().samples_lost != lost_reported) {
         spdlog::warn("{} board sample(s) lost so far (sequence gaps)", reader.stats().samples_lost);
@@ -139,8 +145,10 @@ class SensingService {
   tentacle::config::SensingServiceConfig config_;
   std::optional<tentacle::emg::MultiChannelEmgChain> chain_;
   double rate_hz_ = 0.0;
-  msg::EmgFrame raw_;
-  msg::EmgEnvelope envelope_;
+  translate::EmgFrame raw_;  // the plain samples, then their messages (all reused)
+  translate::EmgEnvelope envelope_;
+  msg::EmgFrame raw_msg_;
+  msg::EmgEnvelope envelope_msg_;
   std::unique_ptr<transport::Writer<msg::EmgFrame>> raw_writer_;
   std::unique_ptr<transport::Writer<msg::EmgEnvelope>> envelope_writer_;
 };
@@ -148,8 +156,9 @@ class SensingService {
 }  // namespace
 
 int main(int argc, char** argv) {
-  tentacle::app::App app("tentacle-sensing",
-                         "Reads the acquisition board, runs the EMG chain, publishes raw and envelope.");
+  tentacle::app::App app(
+      "tentacle-sensing",
+      "Reads the acquisition board, runs the EMG chain, publishes raw and envelope.");
   std::string device;
   app.flags().AddString("device", "serial port of the device (overrides the config's device)",
                         &device);

@@ -10,6 +10,7 @@
 #include "tentacle/translate/activation.h"
 #include "tentacle/translate/calibration.h"
 #include "tentacle/translate/contact.h"
+#include "tentacle/translate/emg.h"
 #include "tentacle/translate/motor_state.h"
 #include "tentacle/translate/tactor.h"
 #include "tentacle/translate/velocity_command.h"
@@ -292,6 +293,56 @@ TEST(TactorTranslate, CommandAndStateRoundTripAndZeroTheUnusedTactors) {
   EXPECT_EQ(s_back.last_ack_time_ns, 42);
   sm.tactor_count(250);
   EXPECT_EQ(FromMsg(sm).tactor_count, kMaxTactors);
+}
+
+}  // namespace
+}  // namespace tentacle::translate
+
+namespace tentacle::translate {
+namespace {
+
+TEST(EmgTranslate, FrameRoundTripsAndItsCountsAreBounded) {
+  EmgFrame f;
+  f.board_sequence = 0xFFFFFFF0u;
+  f.sample_rate_hz = 1000;
+  f.channel_count = 2;
+  f.samples_per_channel = 3;
+  for (std::size_t i = 0; i < 6; ++i) f.samples_raw[i] = static_cast<std::uint16_t>(100 + i);
+  f.adc_bits = 12;
+  msg::EmgFrame m;
+  ToMsg(f, m);
+  const EmgFrame back = FromMsg(m);
+  EXPECT_EQ(back.board_sequence, 0xFFFFFFF0u);
+  EXPECT_EQ(back.sample_rate_hz, 1000);
+  EXPECT_EQ(back.channel_count, 2u);
+  EXPECT_EQ(back.samples_per_channel, 3u);
+  EXPECT_EQ(back.samples_raw, f.samples_raw);
+  EXPECT_EQ(back.adc_bits, 12);
+  m.channel_count(40);  // beyond the IDL's 16 channels
+  m.samples_per_channel(9);
+  const EmgFrame cut = FromMsg(m);
+  EXPECT_EQ(cut.channel_count, kMaxEmgChannels);
+  EXPECT_EQ(cut.samples_per_channel, kMaxEmgFrameValues / kMaxEmgChannels);
+}
+
+TEST(EmgTranslate, EnvelopeRoundTripsAndItsCountIsBounded) {
+  EmgEnvelope e;
+  e.sample_rate_hz = 1000;
+  e.channel_count = 2;
+  e.filtered = {-3.5F, 4.25F};
+  e.envelope = {10.5F, 20.25F};
+  e.saturated = {false, true};
+  msg::EmgEnvelope m;
+  ToMsg(e, m);
+  const EmgEnvelope back = FromMsg(m);
+  EXPECT_EQ(back.sample_rate_hz, 1000);
+  EXPECT_EQ(back.channel_count, 2u);
+  EXPECT_EQ(back.filtered, e.filtered);
+  EXPECT_EQ(back.envelope, e.envelope);
+  EXPECT_EQ(back.saturated, e.saturated);
+  e.channel_count = 30;
+  ToMsg(e, m);
+  EXPECT_EQ(m.channel_count(), kMaxEmgChannels);
 }
 
 }  // namespace
