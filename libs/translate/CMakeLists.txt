@@ -3,7 +3,7 @@
 # pure libraries whose structs are the plain side, never the transport.
 tentacle_cc_library(NAME translate
   SRCS src/motor_state.cc src/velocity_command.cc src/activation.cc src/calibration.cc
-       src/contact.cc src/tactor.cc src/emg.cc
+       src/contact.cc src/tactor.cc src/emg.cc src/tentacle_state.cc
   DEPS tentacle::msgs tentacle::actuation tentacle::control tentacle::calibration)
 
 tentacle_cc_test(NAME translate_test SRCS test/translate_test.cc DEPS tentacle::translate

@@ -24,6 +24,7 @@
 #include "tentacle/haptics/zones_settings.h"
 #include "tentacle/translate/motor_state.h"
 #include "tentacle/translate/tactor.h"
+#include "tentacle/translate/tentacle_state.h"
 #include "tentacle/transport/clock.h"
 #include "tentacle/transport/writer.h"
 
@@ -173,21 +174,23 @@ class HapticsService {
     const double rotation = std::max(0.0, rotation_deg);
     shape_model_.ComputeShape(rotation, points_);
     const auto& design = shape_model_.design();
-    tentacle_.motor_rotation_deg(static_cast<float>(rotation_deg));
-    tentacle_.zone(static_cast<std::uint8_t>(out.zone));
-    tentacle_.zone_count(static_cast<std::uint8_t>(out.tactor_count));
-    tentacle_.at_max_coiling(stop_reason == StopReason::kMaxCoiling ||
-                             rotation_deg >= design.max_motor_rotation_deg);
-    tentacle_.at_full_extension(stop_reason == StopReason::kFullExtension || rotation_deg <= 1.0);
-    tentacle_.cable_pull_mm(static_cast<float>(shape_model_.CableDifferenceMm(rotation) / 2.0));
+    tentacle::translate::TentacleState state;
+    state.motor_rotation_deg = rotation_deg;
+    state.zone = static_cast<std::uint8_t>(out.zone);
+    state.zone_count = static_cast<std::uint8_t>(out.tactor_count);
+    state.at_max_coiling =
+        stop_reason == StopReason::kMaxCoiling || rotation_deg >= design.max_motor_rotation_deg;
+    state.at_full_extension = stop_reason == StopReason::kFullExtension || rotation_deg <= 1.0;
+    state.cable_pull_mm = shape_model_.CableDifferenceMm(rotation) / 2.0;
     const Eigen::Index n = points_.rows();
-    tentacle_.tip_x_mm(static_cast<float>(points_(n - 1, 0)));
-    tentacle_.tip_y_mm(static_cast<float>(points_(n - 1, 1)));
-    tentacle_.point_count(static_cast<std::uint8_t>(n));
-    for (Eigen::Index i = 0; i < n; ++i) {
-      tentacle_.x_mm()[static_cast<std::size_t>(i)] = static_cast<float>(points_(i, 0));
-      tentacle_.y_mm()[static_cast<std::size_t>(i)] = static_cast<float>(points_(i, 1));
+    state.tip_x_mm = points_(n - 1, 0);
+    state.tip_y_mm = points_(n - 1, 1);
+    state.point_count = static_cast<std::size_t>(n);
+    for (std::size_t i = 0; i < state.point_count && i < state.x_mm.size(); ++i) {
+      state.x_mm[i] = static_cast<float>(points_(static_cast<Eigen::Index>(i), 0));
+      state.y_mm[i] = static_cast<float>(points_(static_cast<Eigen::Index>(i), 1));
     }
+    tentacle::translate::ToMsg(state, tentacle_);
     tentacle_writer_->Write(tentacle_);
   }
 

@@ -19,6 +19,7 @@
 #include "tentacle/config/text_config.h"
 #include "tentacle/session/motor_log.h"
 #include "tentacle/session/summary_json.h"
+#include "tentacle/translate/tentacle_state.h"
 #include "tentacle/transport/clock.h"
 #include "tentacle/transport/health_translate.h"
 #include "tentacle/transport/writer.h"
@@ -121,7 +122,8 @@ class SessionService {
     auto tentacle_reader = node.CreateReader<msg::TentacleState>(
         transport::topic::kTentacleState,
         [&](const msg::TentacleState& s, const transport::ReceiveInfo&) {
-          locked([&] { rec.OnTentacleZone(s.zone()); });
+          const std::uint8_t zone = tentacle::translate::FromMsg(s).zone;
+          locked([&] { rec.OnTentacleZone(zone); });
         });
     transport::EndpointOptions quiet;
     quiet.report_health = false;

@@ -13,6 +13,7 @@
 #include "tentacle/translate/emg.h"
 #include "tentacle/translate/motor_state.h"
 #include "tentacle/translate/tactor.h"
+#include "tentacle/translate/tentacle_state.h"
 #include "tentacle/translate/velocity_command.h"
 
 namespace tentacle::translate {
@@ -343,6 +344,43 @@ TEST(EmgTranslate, EnvelopeRoundTripsAndItsCountIsBounded) {
   e.channel_count = 30;
   ToMsg(e, m);
   EXPECT_EQ(m.channel_count(), kMaxEmgChannels);
+}
+
+}  // namespace
+}  // namespace tentacle::translate
+
+namespace tentacle::translate {
+namespace {
+
+TEST(TentacleStateTranslate, EveryFieldRoundTripsAndTheCountIsBounded) {
+  TentacleState s;
+  s.motor_rotation_deg = 410.5;
+  s.zone = 3;
+  s.zone_count = 3;
+  s.at_max_coiling = true;
+  s.at_full_extension = false;
+  s.cable_pull_mm = 12.25;
+  s.tip_x_mm = -40.5;
+  s.tip_y_mm = 80.25;
+  s.point_count = 3;
+  s.x_mm = {0.0F, 1.5F, 3.0F};
+  s.y_mm = {0.0F, 10.5F, 20.0F};
+  msg::TentacleState m;
+  ToMsg(s, m);
+  const TentacleState back = FromMsg(m);
+  EXPECT_DOUBLE_EQ(back.motor_rotation_deg, 410.5);
+  EXPECT_EQ(back.zone, 3);
+  EXPECT_EQ(back.zone_count, 3);
+  EXPECT_TRUE(back.at_max_coiling);
+  EXPECT_FALSE(back.at_full_extension);
+  EXPECT_DOUBLE_EQ(back.cable_pull_mm, 12.25);
+  EXPECT_DOUBLE_EQ(back.tip_x_mm, -40.5);
+  EXPECT_DOUBLE_EQ(back.tip_y_mm, 80.25);
+  EXPECT_EQ(back.point_count, 3u);
+  EXPECT_EQ(back.x_mm, s.x_mm);
+  EXPECT_EQ(back.y_mm, s.y_mm);
+  m.point_count(200);
+  EXPECT_EQ(FromMsg(m).point_count, kMaxShapePoints);
 }
 
 }  // namespace
