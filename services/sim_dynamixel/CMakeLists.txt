@@ -26,7 +26,8 @@ if(TARGET scenario_files_test)
 endif()
 
 # The simulator as a process, driven by the real driver.
-tentacle_cc_test(NAME sim_dynamixel_test SRCS test/sim_dynamixel_test.cc
+tentacle_cc_test(NAME sim_dynamixel_test
+  SRCS test/sim_dynamixel_test.cc test/sim_dynamixel_physics_test.cc
   DEPS tentacle::dynamixel tentacle::serial tentacle::test_support nlohmann_json::nlohmann_json
   LABELS multiprocess TIMEOUT 120)
 if(TARGET sim_dynamixel_test)

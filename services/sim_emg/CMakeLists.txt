@@ -4,7 +4,7 @@ tentacle_cc_binary(NAME tentacle-sim-emg SRCS sim_emg_main.cc sample_source.cc f
        nlohmann_json::nlohmann_json spdlog::spdlog)
 
 # The real binary as a process, read through the real host reader.
-tentacle_cc_test(NAME sim_emg_test SRCS test/sim_emg_test.cc
+tentacle_cc_test(NAME sim_emg_test SRCS test/sim_emg_test.cc test/sim_emg_replay_test.cc
   DEPS tentacle::board tentacle::test_support nlohmann_json::nlohmann_json
   LABELS multiprocess TIMEOUT 120)
 if(TARGET sim_emg_test)
