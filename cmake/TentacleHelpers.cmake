@@ -53,7 +53,8 @@ function(tentacle_cc_test)
   if(TENTACLE_SANITIZE_ADDRESS)
     # libfastrtps 2.9.1 itself deletes an RTPSWriter member through the wrong type (reported in
     # ~RTPSWriter, not in our code); keep every other ASan check on.
-    set_tests_properties(${ARG_NAME} PROPERTIES ENVIRONMENT "ASAN_OPTIONS=new_delete_type_mismatch=0")
+    set_tests_properties(${ARG_NAME} PROPERTIES
+        ENVIRONMENT "ASAN_OPTIONS=new_delete_type_mismatch=0")
   endif()
   if(TENTACLE_SANITIZE_THREAD)
     # Reports from inside the uninstrumented libfastrtps only (tests/tsan-suppressions.txt).

@@ -1,4 +1,5 @@
-tentacle_cc_library(NAME dynamixel SRCS src/protocol.cc src/control_table.cc src/bus.cc src/xm430_driver.cc
+tentacle_cc_library(NAME dynamixel
+  SRCS src/protocol.cc src/control_table.cc src/bus.cc src/xm430_driver.cc
   src/xm430_servo_pair.cc DEPS tentacle::serial tentacle::actuation)
 
 tentacle_cc_test(NAME dynamixel_protocol_test SRCS test/protocol_test.cc

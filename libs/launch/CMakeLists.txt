@@ -1,4 +1,5 @@
-tentacle_cc_library(NAME launch SRCS src/supervisor.cc src/kernel_workers.cc DEPS tentacle::config tentacle::process
+tentacle_cc_library(NAME launch SRCS src/supervisor.cc src/kernel_workers.cc
+  DEPS tentacle::config tentacle::process
   Threads::Threads)
 
 tentacle_cc_test(NAME supervisor_test SRCS test/supervisor_test.cc DEPS tentacle::launch

@@ -18,8 +18,8 @@
 #include <spdlog/spdlog.h>
 
 #include "tentacle/app/cli.h"
-#include "tentacle/app/stop_signal.h"
 #include "tentacle/app/realtime.h"
+#include "tentacle/app/stop_signal.h"
 
 namespace {
 

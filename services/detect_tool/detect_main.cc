@@ -99,9 +99,9 @@ struct Options {
 
 void AddFlags(tentacle::app::Flags& flags, Options& o) {
   o.rate_hz = o.config.sample_rate_hz;
-  flags.AddString("input",
-                  "motor log, CSV with t_s, current_ma[, velocity[, present_velocity]] ('-': stdin)",
-                  &o.input);
+  flags.AddString(
+      "input", "motor log, CSV with t_s, current_ma[, velocity[, present_velocity]] ('-': stdin)",
+      &o.input);
   flags.AddString("output", "where the detections go ('-': stdout)", &o.output);
   flags.AddBool("json", "write a JSON array of objects instead of CSV", &o.json);
   flags.AddString("config",

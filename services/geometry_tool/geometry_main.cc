@@ -128,7 +128,8 @@ int main(int argc, char** argv) {
         std::cout << j.dump(2) << "\n";
       } else {
         std::cout << "x_mm,y_mm\n";
-        for (int i = 0; i < centre.rows(); ++i) std::cout << centre(i, 0) << "," << centre(i, 1) << "\n";
+        for (int i = 0; i < centre.rows(); ++i)
+          std::cout << centre(i, 0) << "," << centre(i, 1) << "\n";
       }
       return 0;
     }
@@ -146,10 +147,11 @@ int main(int argc, char** argv) {
       std::cout << DesignJson(design).dump(2) << "\n";
       return 0;
     }
-    std::printf("b = %.5f, scale ratio = %.5f, %d segments, total length %.1f mm, %.2f turns at "
-                "%.0f deg of motor rotation\n(--json, --csv, --shape or --svg for more)\n",
-                design.b, design.scale_ratio, design.params.segment_count,
-                design.total_length_mm, design.max_winding_turns, design.max_motor_rotation_deg);
+    std::printf(
+        "b = %.5f, scale ratio = %.5f, %d segments, total length %.1f mm, %.2f turns at "
+        "%.0f deg of motor rotation\n(--json, --csv, --shape or --svg for more)\n",
+        design.b, design.scale_ratio, design.params.segment_count, design.total_length_mm,
+        design.max_winding_turns, design.max_motor_rotation_deg);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tentacle-geometry: %s\n", e.what());
     return 1;

@@ -36,10 +36,10 @@ int main(int argc, char** argv) {
   app.flags().AllowPositional("MANIFEST", "launch manifest (Protobuf text, deploy/<rig>/)",
                               &positional);
   app.flags().AddString("host", "start only the services of this host (default: all)", &host);
-  app.flags().AddString("run-dir", "folder for links, logs and results (default: a new one in /tmp)",
-                        &run_dir);
-  app.flags().AddString("summary-json", "where the session writes its JSON summary (${SUMMARY_JSON})",
-                        &summary_json);
+  app.flags().AddString(
+      "run-dir", "folder for links, logs and results (default: a new one in /tmp)", &run_dir);
+  app.flags().AddString(
+      "summary-json", "where the session writes its JSON summary (${SUMMARY_JSON})", &summary_json);
   app.flags().AddBool("list", "print the services that would start, then exit", &list);
   app.flags().AddString("start-at-ns",
                         "${START_NS}, the session's time zero, as CLOCK_REALTIME ns (default: now "
@@ -54,8 +54,9 @@ int main(int argc, char** argv) {
   if (auto code = app.Parse(argc, argv)) return *code;
   if (kernel_workers_only != 0) {
     if (kernel_workers_only < 1 || kernel_workers_only > 99 || !positional.empty()) {
-      std::fprintf(stderr, "tentacle-launch: --kernel-workers-only takes a priority 1..99 and "
-                           "no MANIFEST\n");
+      std::fprintf(stderr,
+                   "tentacle-launch: --kernel-workers-only takes a priority 1..99 and "
+                   "no MANIFEST\n");
       return 2;
     }
     tentacle::launch::KernelWorkerBoost workers(kernel_workers_only);
@@ -86,15 +87,14 @@ int main(int argc, char** argv) {
     fs::create_directories(run_dir);
     const auto options = app.NodeOptions();
     const char* env_domain = std::getenv("TENTACLE_DOMAIN");
-    const std::string domain = options.domain_id >= 0 ? std::to_string(options.domain_id)
+    const std::string domain = options.domain_id >= 0  ? std::to_string(options.domain_id)
                                : env_domain != nullptr ? env_domain
                                                        : "0";
     char self[4096] = {0};
     const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
-    const std::string bin_dir = n > 0 ? fs::path(std::string(self, static_cast<std::size_t>(n)))
-                                            .parent_path()
-                                            .string()
-                                      : ".";
+    const std::string bin_dir =
+        n > 0 ? fs::path(std::string(self, static_cast<std::size_t>(n))).parent_path().string()
+              : ".";
     const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                             std::chrono::system_clock::now().time_since_epoch())
                             .count();
@@ -116,9 +116,10 @@ int main(int argc, char** argv) {
       // A time zero more than a day away is a unit mistake (seconds, milliseconds), not a plan.
       constexpr std::int64_t kDayNs = 86'400'000'000'000;
       if (parsed < now_ns - kDayNs || parsed > now_ns + kDayNs) {
-        spdlog::error("--start-at-ns: {} is more than a day from now ({} ns since the epoch); "
-                      "give CLOCK_REALTIME in nanoseconds",
-                      start_at_ns, now_ns);
+        spdlog::error(
+            "--start-at-ns: {} is more than a day from now ({} ns since the epoch); "
+            "give CLOCK_REALTIME in nanoseconds",
+            start_at_ns, now_ns);
         return 2;
       }
       start_ns = parsed;
@@ -142,7 +143,8 @@ int main(int argc, char** argv) {
     auto services = tentacle::launch::ResolveServices(manifest, host, bin_dir, variables);
     for (auto& service : services) {
       service.env.push_back("TENTACLE_DOMAIN=" + domain);
-      if (!options.transport.empty()) service.env.push_back("TENTACLE_TRANSPORT=" + options.transport);
+      if (!options.transport.empty())
+        service.env.push_back("TENTACLE_TRANSPORT=" + options.transport);
       if (!options.profiles_file.empty()) {
         service.env.push_back("FASTRTPS_DEFAULT_PROFILES_FILE=" + options.profiles_file);
       }

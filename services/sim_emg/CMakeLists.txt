@@ -1,5 +1,6 @@
 # tentacle-sim-emg: the acquisition board simulated on a pty (docs/acquisition-board.md).
-tentacle_cc_binary(NAME tentacle-sim-emg SRCS sim_emg_main.cc sample_source.cc frame_queue.cc board_clock.cc
+tentacle_cc_binary(NAME tentacle-sim-emg
+  SRCS sim_emg_main.cc sample_source.cc frame_queue.cc board_clock.cc
   DEPS tentacle::cli tentacle::board tentacle::board_scenario tentacle::config tentacle::serial
        nlohmann_json::nlohmann_json spdlog::spdlog)
 

@@ -8,8 +8,8 @@
 #include <signal.h>
 
 #include <atomic>
-#include <fstream>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -32,8 +32,8 @@ struct Watch {
   float present = 0.0F;  // the servo's present velocity
   float rotation = 0.0F;
   std::uint8_t reason = 0;
-  std::int64_t stop_time_ns = 0;   // first MotorState with a zero goal after motion
-  std::int64_t move_time_ns = 0;   // newest MotorState with a nonzero goal
+  std::int64_t stop_time_ns = 0;  // first MotorState with a zero goal after motion
+  std::int64_t move_time_ns = 0;  // newest MotorState with a nonzero goal
   bool moving = false;
 };
 
@@ -46,11 +46,11 @@ TEST(ActuationSafety, KillingControlStopsTheMotorsAndRestartResumes) {
   const auto hogs = StartBusyProcesses(1, 300);
   // Real-time priority for the servos and the bus cycle, as on a rig (where the system allows
   // it): on a loaded machine the simulated servos must still answer within the reply timeout.
-  ChildProcess sim(BinPath("tentacle-sim-dynamixel"),
-                   {"--link", link, "--log-level", "warn"}, {},
+  ChildProcess sim(BinPath("tentacle-sim-dynamixel"), {"--link", link, "--log-level", "warn"}, {},
                    dir + "/sim.stderr");
-  ASSERT_TRUE(sim.WaitForLine([](const std::string& l) { return l.find("ready") != std::string::npos; },
-                              milliseconds(10000)));
+  ASSERT_TRUE(
+      sim.WaitForLine([](const std::string& l) { return l.find("ready") != std::string::npos; },
+                      milliseconds(10000)));
   std::vector<std::string> act_args = {"--device", link, "--domain", "66"};
   ChildProcess actuation(BinPath("tentacle-actuation"), act_args, {}, dir + "/actuation.stderr");
   ChildProcess monitor(BinPath("tentacle-monitor"),
@@ -117,8 +117,7 @@ TEST(ActuationSafety, KillingControlStopsTheMotorsAndRestartResumes) {
   const std::int64_t kill_ns = transport::RealtimeNs();
   ASSERT_TRUE(control->Signal(SIGKILL));
   ASSERT_TRUE(wait_until([&] { return !moving_now(); }, milliseconds(2000)))
-      << "the motors kept moving after control died: "
-      << [&] {
+      << "the motors kept moving after control died: " << [&] {
            // Whether actuation went on writing nonzero goals or stopped publishing altogether.
            std::lock_guard<std::mutex> lock(watch.mutex);
            return "newest nonzero goal written " +
@@ -199,14 +198,14 @@ struct ServoRig {
     std::filesystem::create_directories(dir);
     std::ofstream(dir + "/actuation.txtpb") << config_text << "\n";
     const std::string link = dir + "/dxl";
-    sim = std::make_unique<ChildProcess>(BinPath("tentacle-sim-dynamixel"),
-                                         std::vector<std::string>{"--link", link, "--log-level",
-                                                                  "warn"},
-                                         std::vector<std::string>{}, dir + "/sim.stderr");
-    ready = sim->WaitForLine(
-                   [](const std::string& l) { return l.find("ready") != std::string::npos; },
-                   milliseconds(10000))
-                .has_value();
+    sim = std::make_unique<ChildProcess>(
+        BinPath("tentacle-sim-dynamixel"),
+        std::vector<std::string>{"--link", link, "--log-level", "warn"}, std::vector<std::string>{},
+        dir + "/sim.stderr");
+    ready =
+        sim->WaitForLine([](const std::string& l) { return l.find("ready") != std::string::npos; },
+                         milliseconds(10000))
+            .has_value();
     actuation = std::make_unique<ChildProcess>(
         BinPath("tentacle-actuation"),
         std::vector<std::string>{"--device", link, "--domain", "66", "--config",
@@ -239,8 +238,8 @@ TEST(ActuationSafety, ShortServoSilenceIsNoFaultLongOneIs) {
   ASSERT_TRUE(rig.ready) << "the simulated servos never came up";
   ChildProcess& sim = *rig.sim;
   std::mutex mutex;
-  int faults = 0;           // MotorState samples in FAULT
-  bool moving = false;      // the newest sample: ACTIVE with a nonzero goal
+  int faults = 0;       // MotorState samples in FAULT
+  bool moving = false;  // the newest sample: ACTIVE with a nonzero goal
   auto reader = rig.node->CreateReader<msg::MotorState>(
       transport::topic::kMotorState, [&](const msg::MotorState& m, const transport::ReceiveInfo&) {
         if (m.motor_id() != 1) return;
@@ -366,16 +365,17 @@ TEST(Replaceability, SensingReplacedByAnotherProcess) {
   const std::string link = dir + "/dxl";
   ChildProcess sim(BinPath("tentacle-sim-dynamixel"), {"--link", link, "--log-level", "warn"}, {},
                    dir + "/sim.stderr");
-  ASSERT_TRUE(sim.WaitForLine([](const std::string& l) { return l.find("ready") != std::string::npos; },
-                              milliseconds(10000)));
+  ASSERT_TRUE(
+      sim.WaitForLine([](const std::string& l) { return l.find("ready") != std::string::npos; },
+                      milliseconds(10000)));
   ChildProcess actuation(BinPath("tentacle-actuation"), {"--device", link, "--domain", "67"}, {},
                          dir + "/actuation.stderr");
   ChildProcess control(BinPath("tentacle-control"),
                        {"--domain", "67", "--config", dir + "/control.txtpb"}, {},
                        dir + "/control.stderr");
   ChildProcess replacement(BinPath("tentacle-demo-envelope"),
-                           {"--domain", "67", "--rest", "3", "--level", "70", "--start-s", "3"},
-                           {}, dir + "/envelope.stderr");
+                           {"--domain", "67", "--rest", "3", "--level", "70", "--start-s", "3"}, {},
+                           dir + "/envelope.stderr");
   transport::NodeOptions options;
   options.name = "replace-test";
   options.domain_id = 67;
@@ -403,4 +403,3 @@ TEST(Replaceability, SensingReplacedByAnotherProcess) {
 
 }  // namespace
 }  // namespace tentacle::testing
-

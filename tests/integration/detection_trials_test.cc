@@ -73,11 +73,12 @@ TEST(DetectionTrials, TwentySeededGraspsDetectTheContactWithin100ms) {
     const nlohmann::json s = RunTrial(seed);
     const bool ran = !s.empty() && s["calibration"] == "stored profile";
     EXPECT_TRUE(ran) << "seed " << seed << ": " << s.dump();
-    const bool detected = ran && s["contact_detected"] == true &&
-                          s["contact_detection_delay_ms"].is_number();
+    const bool detected =
+        ran && s["contact_detected"] == true && s["contact_detection_delay_ms"].is_number();
     const double delay_ms = detected ? s["contact_detection_delay_ms"].get<double>() : -1.0;
     const int false_contacts = ran ? s["false_contacts"].get<int>() : -1;
-    const bool success = detected && delay_ms >= 0.0 && delay_ms <= kWithinMs && false_contacts == 0;
+    const bool success =
+        detected && delay_ms >= 0.0 && delay_ms <= kWithinMs && false_contacts == 0;
     successes += success;
     if (detected) delays.push_back(delay_ms);
     std::printf("seed %2d: %s, delay %7.1f ms, false contacts %d\n", seed,
@@ -88,10 +89,11 @@ TEST(DetectionTrials, TwentySeededGraspsDetectTheContactWithin100ms) {
   if (!delays.empty()) {
     double sum = 0;
     for (double d : delays) sum += d;
-    std::printf("%d of %d runs detected within %.0f ms; delay min %.1f, median %.1f, mean %.1f, "
-                "max %.1f ms\n",
-                successes, kRuns, kWithinMs, delays.front(), delays[delays.size() / 2],
-                sum / static_cast<double>(delays.size()), delays.back());
+    std::printf(
+        "%d of %d runs detected within %.0f ms; delay min %.1f, median %.1f, mean %.1f, "
+        "max %.1f ms\n",
+        successes, kRuns, kWithinMs, delays.front(), delays[delays.size() / 2],
+        sum / static_cast<double>(delays.size()), delays.back());
   }
   EXPECT_GE(successes, kRequired);
 }

@@ -47,8 +47,8 @@ TEST(Manifests, ThreeHostSimulatedKeepsEachDeviceWithItsDriver) {
   const std::string desktop = joined(List("three-host/sim-manifest.txtpb", "desktop"));
   for (const char* name : {"sim-emg:", "sensing:"}) EXPECT_NE(board.find(name), std::string::npos);
   for (const char* name : {"sim-band:", "haptics:"}) EXPECT_NE(band.find(name), std::string::npos);
-  for (const char* name : {"sim-dxl:", "actuation:", "control:", "detection:", "monitor:",
-                           "session:"}) {
+  for (const char* name :
+       {"sim-dxl:", "actuation:", "control:", "detection:", "monitor:", "session:"}) {
     EXPECT_NE(desktop.find(name), std::string::npos) << name;
   }
   EXPECT_EQ(List("three-host/sim-manifest.txtpb", "").size(), 10u);

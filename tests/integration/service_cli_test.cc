@@ -18,9 +18,9 @@ using std::chrono::milliseconds;
 
 struct Case {
   std::string service;
-  std::string nan_field;       // a float field of its config, set to nan
-  std::string bad_period;      // a period or rate set to zero or less
-  std::string bad_period_name; // the field the error must name
+  std::string nan_field;        // a float field of its config, set to nan
+  std::string bad_period;       // a period or rate set to zero or less
+  std::string bad_period_name;  // the field the error must name
 };
 
 std::string Slurp(const std::string& path) {
@@ -92,8 +92,7 @@ INSTANTIATE_TEST_SUITE_P(
              "calibration_state_period_s"},
         Case{"actuation", "slow_read_period_s: nan", "reconnect_period_s: -2",
              "reconnect_period_s"},
-        Case{"detection", "detector { cutoff_hz: nan }", "detector { cutoff_hz: -3 }",
-             "cutoff_hz"},
+        Case{"detection", "detector { cutoff_hz: nan }", "detector { cutoff_hz: -3 }", "cutoff_hz"},
         Case{"haptics", "motor_timeout_s: nan", "motor_timeout_s: 0", "motor_timeout_s"}),
     [](const ::testing::TestParamInfo<Case>& p) { return p.param.service; });
 

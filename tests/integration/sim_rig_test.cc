@@ -41,12 +41,12 @@ nlohmann::json RunRig(const std::string& scenario, const std::string& domain,
   const std::string run_dir = ::testing::TempDir() + "/sim_rig_" + name;
   std::filesystem::remove_all(run_dir);
   const std::string summary = run_dir + "/summary.json";
-  ChildProcess launch(BinPath("tentacle-launch"),
-                      {std::string(TENTACLE_SOURCE_DIR) + "/deploy/sim-rig/manifest.txtpb",
-                       "--domain", domain, "--run-dir", run_dir, "--summary-json", summary},
-                      {"SCENARIO=" + std::string(TENTACLE_SOURCE_DIR) + "/deploy/scenarios/" +
-                       scenario},
-                      run_dir + ".stderr");
+  ChildProcess launch(
+      BinPath("tentacle-launch"),
+      {std::string(TENTACLE_SOURCE_DIR) + "/deploy/sim-rig/manifest.txtpb", "--domain", domain,
+       "--run-dir", run_dir, "--summary-json", summary},
+      {"SCENARIO=" + std::string(TENTACLE_SOURCE_DIR) + "/deploy/scenarios/" + scenario},
+      run_dir + ".stderr");
   const auto hogs = StartBusyProcesses(busy_processes, 200);
   // The stall witness: how late its 5 ms sleeps wake up, at worst, while the rig runs. Above
   // every thread of the rig, so it sees the machine stall, not the busy processes.
@@ -93,9 +93,10 @@ nlohmann::json RunSteadyRig(const std::string& scenario, const std::string& doma
     if (s.empty() || s["deadline_misses_steady_state"] == 0) return s;
     const double stall_ms = s["machine_stall_max_ms"].get<double>();
     if (stall_ms < kMachineStallMs) return s;  // the misses are the rig's own
-    std::printf("run %d: %s deadline miss(es) in steady state, but the machine itself stalled "
-                "%.1f ms (the test's own timer thread was that late): run again\n",
-                run, s["deadline_misses_steady_state"].dump().c_str(), stall_ms);
+    std::printf(
+        "run %d: %s deadline miss(es) in steady state, but the machine itself stalled "
+        "%.1f ms (the test's own timer thread was that late): run again\n",
+        run, s["deadline_misses_steady_state"].dump().c_str(), stall_ms);
   }
   return s;
 }

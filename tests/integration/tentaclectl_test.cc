@@ -2,10 +2,10 @@
 // then contracting as hard as they can, then at rest again, each step taken when the test signals
 // it, as a user follows the operator's prompts: --paced), tentacle-sensing and tentacle-control
 // as processes, and `tentaclectl calibrate` as the operator would run it. Nothing depends on how
-// fast the processes start: the user contracts when tentaclectl says "CONTRACT NOW". The first calibration
-// guides rest and MVC with a countdown, is accepted and stored, and control uses it; a second one
-// without a real contraction is rejected with its reason; `tentaclectl load` reports whether
-// control now has a usable profile.
+// fast the processes start: the user contracts when tentaclectl says "CONTRACT NOW". The first
+// calibration guides rest and MVC with a countdown, is accepted and stored, and control uses it; a
+// second one without a real contraction is rejected with its reason; `tentaclectl load` reports
+// whether control now has a usable profile.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -16,8 +16,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <utility>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "process.h"
@@ -50,20 +50,20 @@ TEST(Tentaclectl, CalibrateGuidesStoresRejectsAndLoads) {
     config << "profile_dir: \"" << dir << "/profiles\"\n";
   }
   const std::vector<std::string> domain = {"--domain", "73"};
-  ChildProcess board(BinPath("tentacle-sim-emg"),
-                     {"--link", dir + "/emg", "--scenario",
-                      std::string(TENTACLE_SOURCE_DIR) +
-                          "/tests/integration/data/calibration_session.txtpb",
-                      "--paced"},
-                     {}, dir + "/sim-emg.stderr");
+  ChildProcess board(
+      BinPath("tentacle-sim-emg"),
+      {"--link", dir + "/emg", "--scenario",
+       std::string(TENTACLE_SOURCE_DIR) + "/tests/integration/data/calibration_session.txtpb",
+       "--paced"},
+      {}, dir + "/sim-emg.stderr");
   ASSERT_TRUE(board.WaitForLine(
       [](const std::string& l) { return l.find("start_time_ns") != std::string::npos; },
       milliseconds(10000)));
-  ChildProcess sensing(BinPath("tentacle-sensing"),
-                       {"--device", dir + "/emg", "--config",
-                        std::string(TENTACLE_SOURCE_DIR) + "/deploy/sim-rig/sensing.txtpb",
-                        "--domain", "73"},
-                       {}, dir + "/sensing.stderr");
+  ChildProcess sensing(
+      BinPath("tentacle-sensing"),
+      {"--device", dir + "/emg", "--config",
+       std::string(TENTACLE_SOURCE_DIR) + "/deploy/sim-rig/sensing.txtpb", "--domain", "73"},
+      {}, dir + "/sensing.stderr");
   ChildProcess control(BinPath("tentacle-control"),
                        {"--config", dir + "/control.txtpb", "--domain", "73"}, {},
                        dir + "/control.stderr");
@@ -75,9 +75,11 @@ TEST(Tentaclectl, CalibrateGuidesStoresRejectsAndLoads) {
                       {"calibrate", "--user", user, "--rest-s", "2.5", "--contraction-s", "3",
                        "--yes", "--domain", "73"},
                       {}, dir + "/" + user + ".stderr");
-    const bool prompted = tool.WaitForLine(
-        [](const std::string& l) { return l.find("CONTRACT NOW") != std::string::npos; },
-        milliseconds(30000)).has_value();
+    const bool prompted =
+        tool.WaitForLine(
+                [](const std::string& l) { return l.find("CONTRACT NOW") != std::string::npos; },
+                milliseconds(30000))
+            .has_value();
     EXPECT_TRUE(prompted) << "tentaclectl never said CONTRACT NOW for " << user;
     if (prompted && contract) {
       EXPECT_TRUE(board.Signal(SIGUSR1));

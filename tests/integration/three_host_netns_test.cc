@@ -77,8 +77,7 @@ IpResult Ip(const std::string& ip, const std::vector<std::string>& args, const s
 class Hosts {
  public:
   Hosts(std::string ip, std::string dir)
-      : ip_(std::move(ip)), dir_(std::move(dir)),
-        prefix_("tnt" + std::to_string(getpid()) + "-") {}
+      : ip_(std::move(ip)), dir_(std::move(dir)), prefix_("tnt" + std::to_string(getpid()) + "-") {}
   ~Hosts() {
     for (const auto& ns : created_) Ip(ip_, {"netns", "del", ns}, dir_ + "/ip-del.log");
   }
@@ -108,9 +107,9 @@ class Hosts {
       created_.push_back(Ns(host));
     }
     const std::string sw = Ns("sw");
-    for (const auto& step : std::vector<std::vector<std::string>>{
-             {"-n", sw, "link", "add", "br0", "type", "bridge"},
-             {"-n", sw, "link", "set", "br0", "up"}}) {
+    for (const auto& step :
+         std::vector<std::vector<std::string>>{{"-n", sw, "link", "add", "br0", "type", "bridge"},
+                                               {"-n", sw, "link", "set", "br0", "up"}}) {
       if (auto why = Run(step); !why.empty()) return why;
     }
     const std::vector<std::pair<std::string, std::string>> hosts = {
@@ -203,10 +202,18 @@ TEST(ThreeHosts, GraspAcrossNamespacesThenTheBoardLinkIsCut) {
     return all;
   };
   auto launch_args = [&](const std::string& host, const std::string& profile) {
-    std::vector<std::string> args = {BinPath("tentacle-launch"), manifest, "--host", host,
-                                     "--domain", kDomain, "--qos-profiles",
-                                     source + "/deploy/three-host/" + profile, "--start-at-ns",
-                                     std::to_string(t0_ns), "--run-dir", dir + "/" + host};
+    std::vector<std::string> args = {BinPath("tentacle-launch"),
+                                     manifest,
+                                     "--host",
+                                     host,
+                                     "--domain",
+                                     kDomain,
+                                     "--qos-profiles",
+                                     source + "/deploy/three-host/" + profile,
+                                     "--start-at-ns",
+                                     std::to_string(t0_ns),
+                                     "--run-dir",
+                                     dir + "/" + host};
     if (host == "desktop") args.insert(args.end(), {"--summary-json", dir + "/summary.json"});
     return in_host(host, args);
   };
@@ -272,8 +279,8 @@ TEST(ThreeHosts, GraspAcrossNamespacesThenTheBoardLinkIsCut) {
   std::printf(
       "desktop: sensing gone, control's envelope reader without an alive writer and %llu "
       "deadline(s) missed since the cut, reported %.2f s after it\n",
-      static_cast<unsigned long long>((*last_envelope)["deadline_missed_total"].get<std::uint64_t>() -
-                                      missed_before),
+      static_cast<unsigned long long>(
+          (*last_envelope)["deadline_missed_total"].get<std::uint64_t>() - missed_before),
       reported_after_s);
 
   // The session ends with the scenario; its summary shows the grasp made across the hosts.

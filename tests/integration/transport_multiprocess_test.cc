@@ -39,8 +39,8 @@ json SettledSnapshot(MonitorStream& monitor) {
 TEST(TransportMultiprocess, PauseCountsMissesAndKillShowsGone) {
   const std::string profiles =
       std::string(TENTACLE_SOURCE_DIR) + "/tests/integration/data/qos-emg-raw-2ms.xml";
-  const std::vector<std::string> common = {"--domain", kDomain, "--log-level", "warn",
-                                           "--qos-profiles", profiles};
+  const std::vector<std::string> common = {"--domain", kDomain,          "--log-level",
+                                           "warn",     "--qos-profiles", profiles};
   MonitorStream monitor(kDomain);
   std::vector<std::string> sub_args = common;
   ChildProcess subscriber(BinPath("tentacle-demo-relay"), sub_args);
@@ -58,7 +58,7 @@ TEST(TransportMultiprocess, PauseCountsMissesAndKillShowsGone) {
       },
       milliseconds(20000));
   ASSERT_TRUE(flowing.has_value()) << "no 1 kHz flow seen by the monitor; last snapshot: "
-                                    << monitor.Latest().value_or(json()).dump();
+                                   << monitor.Latest().value_or(json()).dump();
   // The override reached both processes.
   EXPECT_DOUBLE_EQ(
       (*FindEndpoint(*flowing, "demo-source", "tentacle/emg/raw", "writer"))["deadline_ms"]
@@ -87,8 +87,8 @@ TEST(TransportMultiprocess, PauseCountsMissesAndKillShowsGone) {
   json after_pause = SettledSnapshot(monitor);
   const std::uint64_t pause_sub =
       Missed(after_pause, "demo-relay", "reader") - Missed(after_control, "demo-relay", "reader");
-  const std::uint64_t pause_pub = Missed(after_pause, "demo-source", "writer") -
-                                  Missed(after_control, "demo-source", "writer");
+  const std::uint64_t pause_pub =
+      Missed(after_pause, "demo-source", "writer") - Missed(after_control, "demo-source", "writer");
   std::printf("steady-state misses per window: subscriber %llu, publisher %llu\n",
               static_cast<unsigned long long>(control_sub),
               static_cast<unsigned long long>(control_pub));

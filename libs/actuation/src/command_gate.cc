@@ -9,14 +9,22 @@ namespace tentacle::actuation {
 
 const char* StopReasonName(StopReason reason) {
   switch (reason) {
-    case StopReason::kNone: return "moving";
-    case StopReason::kNoCommand: return "no command";
-    case StopReason::kCommandStale: return "command stale";
-    case StopReason::kControlLost: return "control lost";
-    case StopReason::kMaxCoiling: return "maximum coiling";
-    case StopReason::kFullExtension: return "full extension";
-    case StopReason::kDisabled: return "disabled by control";
-    case StopReason::kNotActive: return "not active";
+    case StopReason::kNone:
+      return "moving";
+    case StopReason::kNoCommand:
+      return "no command";
+    case StopReason::kCommandStale:
+      return "command stale";
+    case StopReason::kControlLost:
+      return "control lost";
+    case StopReason::kMaxCoiling:
+      return "maximum coiling";
+    case StopReason::kFullExtension:
+      return "full extension";
+    case StopReason::kDisabled:
+      return "disabled by control";
+    case StopReason::kNotActive:
+      return "not active";
   }
   return "?";
 }

@@ -23,8 +23,8 @@ enum class StopReason : std::uint8_t {
 const char* StopReasonName(StopReason reason);
 
 struct GateConfig {
-  double command_timeout_s = 0.020;  ///< the velocity_command topic's deadline
-  double max_coil_deg = 600.0;       ///< coiling stop (end of zone 3)
+  double command_timeout_s = 0.020;      ///< the velocity_command topic's deadline
+  double max_coil_deg = 600.0;           ///< coiling stop (end of zone 3)
   double extension_tolerance_deg = 1.0;  ///< "fully extended" within this of 0
   double velocity_limit_rad_s = 7.9;
   /// Sign of the coiling servo's Goal Velocity that reels its cable in, and of the releasing
@@ -39,7 +39,7 @@ struct GateConfig {
 struct Command {
   double velocity_rad_s = 0.0;  ///< > 0 coils
   bool enable = false;
-  double received_s = -1.0;     ///< monotonic time it arrived; < 0: none yet
+  double received_s = -1.0;  ///< monotonic time it arrived; < 0: none yet
   std::int64_t origin_time_ns = 0;
 };
 
@@ -47,12 +47,12 @@ struct GateInput {
   double now_s = 0.0;
   Command command;
   bool control_alive = false;
-  bool active = false;          ///< lifecycle ACTIVE (torque on)
-  double rotation_deg = 0.0;    ///< coiling rotation since rest
+  bool active = false;        ///< lifecycle ACTIVE (torque on)
+  double rotation_deg = 0.0;  ///< coiling rotation since rest
 };
 
 struct GateOutput {
-  double tentacle_velocity_rad_s = 0.0;  ///< applied (after limits), > 0 coils
+  double tentacle_velocity_rad_s = 0.0;              ///< applied (after limits), > 0 coils
   std::array<double, 2> servo_goal_rad_s{0.0, 0.0};  ///< [coiling servo, releasing servo]
   StopReason reason = StopReason::kNoCommand;
 };
