@@ -7,6 +7,6 @@ tentacle_cc_library(NAME calibration
   DEPS tentacle::config tentacle::proto PRIVATE_DEPS fmt::fmt)
 
 tentacle_cc_test(NAME calibration_test SRCS test/calibration_test.cc
-  DEPS tentacle::calibration LABELS unit)
+  DEPS tentacle::calibration tentacle::test_expect LABELS unit)
 tentacle_cc_test(NAME calibration_coordinator_test SRCS test/calibration_coordinator_test.cc
   DEPS tentacle::calibration tentacle::alloc_counter LABELS unit)

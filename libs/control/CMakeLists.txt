@@ -4,7 +4,8 @@ tentacle_cc_library(NAME control
   SRCS src/intention.cc src/travel_limits.cc src/velocity_law.cc src/velocity_law_settings.cc
   DEPS tentacle::config tentacle::proto)
 
-tentacle_cc_test(NAME control_test SRCS test/control_test.cc DEPS tentacle::control LABELS unit)
+tentacle_cc_test(NAME control_test SRCS test/control_test.cc
+  DEPS tentacle::control tentacle::test_expect LABELS unit)
 
 # The per-sample paths of calibration, control and haptics, in one binary that counts every
 # global operator new (tentacle::alloc_counter).

@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include "tentacle/app/service.h"
+#include "tentacle/translate/velocity_command.h"
 #include "tentacle/transport/writer.h"
 
 namespace {
@@ -21,11 +22,13 @@ class Commander {
       : app_(app), options_(o) {
     writer_ = node.CreateWriter<tentacle::msg::VelocityCommand>(
         tentacle::transport::topic::kVelocityCommand);
-    command_.velocity_rad_s(static_cast<float>(o.velocity_rad_s));
-    command_.enable(true);
-    command_.direction(o.velocity_rad_s > 0   ? tentacle::msg::DIRECTION_COIL
-                       : o.velocity_rad_s < 0 ? tentacle::msg::DIRECTION_UNCOIL
-                                              : tentacle::msg::DIRECTION_NONE);
+    tentacle::translate::VelocityCommand command;
+    command.velocity_rad_s = o.velocity_rad_s;
+    command.enable = true;
+    command.direction = o.velocity_rad_s > 0   ? tentacle::control::Direction::kCoil
+                        : o.velocity_rad_s < 0 ? tentacle::control::Direction::kUncoil
+                                               : tentacle::control::Direction::kNone;
+    tentacle::translate::ToMsg(command, command_);
     spdlog::info("commanding {} rad/s at {} Hz as '{}'", o.velocity_rad_s, o.rate_hz, node.name());
   }
 

@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "tentacle/app/service.h"
+#include "tentacle/translate/emg.h"
 #include "tentacle/transport/clock.h"
 #include "tentacle/transport/writer.h"
 
@@ -24,8 +25,8 @@ class EnvelopeStandIn {
       : app_(app), options_(o) {
     writer_ =
         node.CreateWriter<tentacle::msg::EmgEnvelope>(tentacle::transport::topic::kEmgEnvelope);
-    envelope_.sample_rate_hz(static_cast<std::uint16_t>(o.rate_hz));
-    envelope_.channel_count(static_cast<std::uint8_t>(o.channels));
+    envelope_.sample_rate_hz = static_cast<std::uint16_t>(o.rate_hz);
+    envelope_.channel_count = static_cast<std::size_t>(o.channels);
     spdlog::info("publishing the envelope as '{}': {} counts, then {} after {} s", node.name(),
                  o.rest, o.level, o.start_s);
   }
@@ -39,10 +40,11 @@ class EnvelopeStandIn {
     while (!app_.StopRequested()) {
       const double t = std::chrono::duration<double>(next - start).count();
       for (int c = 0; c < o.channels; ++c) {
-        envelope_.envelope()[static_cast<std::size_t>(c)] =
+        envelope_.envelope[static_cast<std::size_t>(c)] =
             static_cast<float>(c == 0 && t >= o.start_s ? o.level : o.rest);
       }
-      writer_->Write(envelope_);
+      tentacle::translate::ToMsg(envelope_, message_);
+      writer_->Write(message_);
       next += period;
       std::this_thread::sleep_until(next);
     }
@@ -51,7 +53,8 @@ class EnvelopeStandIn {
  private:
   tentacle::app::App& app_;
   const EnvelopeOptions options_;
-  tentacle::msg::EmgEnvelope envelope_;
+  tentacle::translate::EmgEnvelope envelope_;
+  tentacle::msg::EmgEnvelope message_;
   std::unique_ptr<tentacle::transport::Writer<tentacle::msg::EmgEnvelope>> writer_;
 };
 

@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 
 #include "tentacle/app/service.h"
+#include "tentacle/translate/emg.h"
 #include "tentacle/transport/writer.h"
 
 namespace {
@@ -33,11 +34,12 @@ class Source {
     const SourceOptions& o = options_;
     std::mt19937 rng(static_cast<std::uint32_t>(o.seed));
     std::normal_distribution<double> noise(0.0, 1.0);
-    tentacle::msg::EmgFrame frame;
-    frame.sample_rate_hz(static_cast<std::uint16_t>(std::lround(o.rate_hz)));
-    frame.channel_count(static_cast<std::uint8_t>(o.channels));
-    frame.samples_per_channel(1);
-    frame.adc_bits(12);
+    tentacle::translate::EmgFrame frame;
+    frame.sample_rate_hz = static_cast<std::uint16_t>(std::lround(o.rate_hz));
+    frame.channel_count = static_cast<std::size_t>(o.channels);
+    frame.samples_per_channel = 1;
+    frame.adc_bits = 12;
+    tentacle::msg::EmgFrame message;
 
     const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / o.rate_hz));
     const auto start = std::chrono::steady_clock::now();
@@ -52,11 +54,12 @@ class Source {
       const double activation = (phase > 2.0 && phase < 4.0) ? 0.8 : 0.05;
       for (int c = 0; c < o.channels; ++c) {
         double value = 2048.0 + 400.0 * activation * noise(rng) + 3.0 * noise(rng);
-        frame.samples_raw()[static_cast<std::size_t>(c)] =
+        frame.samples_raw[static_cast<std::size_t>(c)] =
             static_cast<std::uint16_t>(std::clamp(value, 0.0, 4095.0));
       }
-      frame.board_sequence(++board_sequence);
-      writer_->Write(frame);
+      frame.board_sequence = ++board_sequence;
+      tentacle::translate::ToMsg(frame, message);
+      writer_->Write(message);
       next += period;
       std::this_thread::sleep_until(next);
       // After a stall (e.g. SIGSTOP) resume the cadence instead of bursting to catch up.

@@ -20,3 +20,9 @@ add_library(tentacle::fuzz_corpus ALIAS tentacle_fuzz_corpus)
 target_include_directories(tentacle_fuzz_corpus PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(tentacle_fuzz_corpus PRIVATE ${TENTACLE_WARNINGS})
 target_link_libraries(tentacle_fuzz_corpus PUBLIC GTest::gtest)
+
+# Header-only helpers of the libraries' unit tests (expect_invalid.h).
+add_library(tentacle_test_expect INTERFACE)
+add_library(tentacle::test_expect ALIAS tentacle_test_expect)
+target_include_directories(tentacle_test_expect INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tentacle_test_expect INTERFACE GTest::gtest)

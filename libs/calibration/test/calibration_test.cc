@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "expect_invalid.h"
 #include "tentacle/calibration/activation_map.h"
 #include "tentacle/calibration/calibrator.h"
 #include "tentacle/calibration/calibrator_settings.h"
@@ -353,15 +354,7 @@ TEST(Calibrator, MvcAlwaysRecordsReferenceActivationOne) {
   EXPECT_DOUBLE_EQ(calibrator.Profile().reference_activation(), 1.0);
 }
 
-// Expects `what` to throw std::invalid_argument whose message contains `field`.
-void ExpectInvalid(const std::function<void()>& what, const std::string& field) {
-  try {
-    what();
-    ADD_FAILURE() << "no exception; expected one naming " << field;
-  } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find(field), std::string::npos) << error.what();
-  }
-}
+using tentacle::testing::ExpectInvalid;
 
 TEST(Calibrator, BadConfigNamesTheField) {
   const auto with = [](const std::function<void(CalibratorConfig&)>& change) {

@@ -10,6 +10,7 @@
 #include <random>
 #include <string>
 
+#include "expect_invalid.h"
 #include "tentacle/config/text_config.h"
 #include "tentacle/control/intention.h"
 #include "tentacle/control/travel_limits.h"
@@ -23,15 +24,7 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr float kVmax = kDefaultMaxVelocity_rad_s;
 constexpr double kDt_s = 0.001;  // 1 kHz control loop
 
-// Expects `what` to throw std::invalid_argument whose message contains `field`.
-void ExpectInvalid(const std::function<void()>& what, const std::string& field) {
-  try {
-    what();
-    ADD_FAILURE() << "no exception; expected one naming " << field;
-  } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find(field), std::string::npos) << error.what();
-  }
-}
+using tentacle::testing::ExpectInvalid;
 
 // Transitions of the detector's output while it is fed 0.3 +- 0.02 (seeded uniform noise).
 int TransitionsOnDitheringSignal(float hysteresis) {
