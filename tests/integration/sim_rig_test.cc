@@ -9,13 +9,16 @@
 //               idle, docs/realtime.md): the same contact, no miss, no loss, EMG-to-bus p99 2 ms.
 //   all:        no deadline missed and no sample lost in steady state. A SCHED_FIFO thread of the
 //               test times its own 5 ms sleeps meanwhile: when the machine itself stalls for
-//               half the 20 ms deadline or longer (a virtual machine whose host deschedules it
-//               stops every process at once; a kernel built without preemption holds even a
-//               SCHED_FIFO thread while it finishes a system call, docs/realtime.md), the misses
-//               are the machine's, and the run is made again, up to three times. Half, because
-//               a stall adds to what the rig does about it: a servo reply the stall delayed is
-//               waited for its 5 ms timeout, and the next cycle comes 2 ms later (a 16 ms stall
-//               made two 20 ms gaps in motor_state in one CI run).
+//               a quarter of the 20 ms deadline or longer (a virtual machine whose host
+//               deschedules it stops every process at once; a kernel built without preemption
+//               holds even a SCHED_FIFO thread while it finishes a system call,
+//               docs/realtime.md), the misses are the machine's, and the run is made again, up to
+//               three times; the last run is judged. A quarter, because a stall multiplies on
+//               the way down the priorities: after it, every higher thread's backlog runs first
+//               (a servo reply the stall delayed is waited for its 5 ms timeout, the next cycle
+//               comes 2 ms later), so the FIFO 30 readers of the session and haptics saw 20 ms
+//               gaps after stalls of 6.1 and 8.4 ms of the FIFO 90 witness, on this tree and on
+//               the one before issue 11 alike (docs/realtime.md).
 #include <gtest/gtest.h>
 #include <pthread.h>
 #include <sched.h>
@@ -83,10 +86,11 @@ nlohmann::json RunRig(const std::string& scenario, const std::string& domain,
 }
 
 // RunRig until a run has no steady-state deadline miss or the machine kept time through it (its
-// stalls stayed under half the 20 ms deadline), at most three runs; the last one is returned.
+// stalls stayed under a quarter of the 20 ms deadline), at most three runs; the last one is
+// returned.
 nlohmann::json RunSteadyRig(const std::string& scenario, const std::string& domain,
                             const std::string& name, int busy_processes = 0) {
-  constexpr double kMachineStallMs = 20.0 / 2;  // half the deadline of the 1 kHz streams
+  constexpr double kMachineStallMs = 20.0 / 4;  // a quarter of the streams' 20 ms deadline
   nlohmann::json s;
   for (int run = 1; run <= 3; ++run) {
     s = RunRig(scenario, domain, name, busy_processes);
