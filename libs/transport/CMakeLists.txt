@@ -1,7 +1,7 @@
 tentacle_cc_library(NAME transport
   SRCS src/qos_table.cc src/qos_convert.cc src/health_translate.cc src/participant.cc
        src/node.cc src/endpoint_monitor.cc src/writer_core.cc src/reader_core.cc
-       src/health_reporter.cc
+       src/health_reporter.cc src/raw_endpoints.cc
   DEPS tentacle::msgs tentacle::telemetry fastrtps spdlog::spdlog Threads::Threads)
 
 tentacle_cc_test(NAME qos_table_test SRCS test/qos_table_test.cc DEPS tentacle::transport

@@ -2,8 +2,10 @@
 // registry of what the health reporter reports, and the factories of the measuring cores.
 // Participant setup is in participant.cc, the cores in writer_core.cc and reader_core.cc, the
 // reporter in health_reporter.cc.
+#include <algorithm>
 #include <mutex>
 #include <utility>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
@@ -20,12 +22,18 @@ using eprosima::fastrtps::rtps::InstanceHandle_t;
 
 namespace {
 
-// The type support of every topic: the generated one, with getKey() serialised. fastddsgen's
-// getKey() computes the key in buffers that are members of the type support, and one type
-// support serves every writer and reader of its type in the participant: a process that writes
-// and reads a keyed topic (health, in the monitor and the session) computed keys in two threads
-// at once over the same buffers (found by ThreadSanitizer on the whole rig). Everything else is
-// passed through unchanged.
+// The type support of every topic: the generated one, with getKey() serialised and raw samples.
+//
+// fastddsgen's getKey() computes the key in buffers that are members of the type support, and one
+// type support serves every writer and reader of its type in the participant: a process that
+// writes and reads a keyed topic (health, in the monitor and the session) computed keys in two
+// threads at once over the same buffers (found by ThreadSanitizer on the whole rig).
+//
+// Raw readers (raw_endpoints.cc) need the payload as received. A participant has one type support
+// per type name, and a raw reader must use the real name to match the writers, while the same
+// process may write that type (the recorder publishes health and records it): so the one type
+// support knows the raw readers' samples by address and copies the payload into them (besides
+// deserializing it), and treats every other pointer as a sample of the generated type.
 class KeyGuardedType final : public dds::TopicDataType {
  public:
   explicit KeyGuardedType(dds::TopicDataType* generated) : inner_(generated) {
@@ -42,6 +50,14 @@ class KeyGuardedType final : public dds::TopicDataType {
     return inner_->serialize(data, payload);
   }
   bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    if (detail::RawSample* raw = FindRaw(data)) {
+      raw->bytes.assign(payload->data, payload->data + payload->length);
+      try {
+        return inner_->deserialize(payload, raw->typed);
+      } catch (const std::exception&) {
+        return false;  // a payload the type cannot read (a bound exceeded)
+      }
+    }
     return inner_->deserialize(payload, data);
   }
   std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
@@ -50,6 +66,7 @@ class KeyGuardedType final : public dds::TopicDataType {
   void* createData() override { return inner_->createData(); }
   void deleteData(void* data) override { inner_->deleteData(data); }
   bool getKey(void* data, InstanceHandle_t* handle, bool force_md5) override {
+    if (detail::RawSample* raw = FindRaw(data)) data = raw->typed;
     std::lock_guard<std::mutex> lock(key_mutex_);
     return inner_->getKey(data, handle, force_md5);
   }
@@ -57,10 +74,35 @@ class KeyGuardedType final : public dds::TopicDataType {
   bool is_plain() const override { return inner_->is_plain(); }
   bool construct_sample(void* memory) const override { return inner_->construct_sample(memory); }
 
+  void AddRaw(detail::RawSample* sample) {
+    std::lock_guard<std::mutex> lock(raw_mutex_);
+    raw_.push_back(sample);
+  }
+  void RemoveRaw(detail::RawSample* sample) {
+    std::lock_guard<std::mutex> lock(raw_mutex_);
+    raw_.erase(std::remove(raw_.begin(), raw_.end(), sample), raw_.end());
+  }
+
  private:
+  // A handful of raw readers per type at most: a linear search under a mutex costs nothing
+  // beside a DDS take.
+  detail::RawSample* FindRaw(const void* data) {
+    std::lock_guard<std::mutex> lock(raw_mutex_);
+    for (detail::RawSample* raw : raw_) {
+      if (raw == data) return raw;
+    }
+    return nullptr;
+  }
+
   std::unique_ptr<dds::TopicDataType> inner_;
   std::mutex key_mutex_;
+  std::mutex raw_mutex_;
+  std::vector<detail::RawSample*> raw_;
 };
+
+KeyGuardedType& Guarded(const dds::TypeSupport& type) {
+  return *static_cast<KeyGuardedType*>(type.get());
+}
 
 }  // namespace
 
@@ -99,6 +141,14 @@ dds::Topic* Node::Impl::TopicFor(const std::string& name, const std::string& typ
 dds::TypeSupport Node::Impl::Type(const std::string& type_name) {
   std::lock_guard<std::mutex> lock(entities_mutex);
   return types.at(type_name);
+}
+
+void Node::Impl::AddRawSample(const std::string& type_name, detail::RawSample* sample) {
+  Guarded(Type(type_name)).AddRaw(sample);
+}
+
+void Node::Impl::RemoveRawSample(const std::string& type_name, detail::RawSample* sample) {
+  Guarded(Type(type_name)).RemoveRaw(sample);
 }
 
 Node::Node(NodeOptions options) : name_(std::move(options.name)) {

@@ -21,6 +21,17 @@
 #include "endpoint_monitor.h"
 #include "tentacle/transport/node.h"
 
+namespace tentacle::transport::detail {
+
+/// What a raw reader takes from DDS: the payload as received (encapsulation + CDR body) and the
+/// same sample deserialized by the generated type (for the header and the checks).
+struct RawSample {
+  std::vector<std::uint8_t> bytes;  ///< reserved to the type's maximum serialized size
+  void* typed = nullptr;            ///< a sample of the topic's generated type
+};
+
+}  // namespace tentacle::transport::detail
+
 namespace tentacle::transport {
 
 struct Node::Impl {
@@ -51,6 +62,10 @@ struct Node::Impl {
                                           const std::function<void*()>& make_type_support);
   /// The registered type support of `type_name` (TopicFor registered it).
   eprosima::fastdds::dds::TypeSupport Type(const std::string& type_name);
+  /// Makes the type support of `type_name` deserialize into `sample` as a raw sample (its
+  /// payload copied, the typed sample filled beside it) until RemoveRawSample.
+  void AddRawSample(const std::string& type_name, detail::RawSample* sample);
+  void RemoveRawSample(const std::string& type_name, detail::RawSample* sample);
 
   // The health registry: a core is in it for its lifetime when it reports health.
   template <class Core>

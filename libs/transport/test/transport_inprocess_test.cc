@@ -1,14 +1,20 @@
 // In-process DDS tests of the transport on their own domain (61): header filling, delivery,
-// latency and loss figures, deadline accounting, health publication, XML profile handling.
+// latency and loss figures, deadline accounting, health publication, XML profile handling, and
+// the raw endpoints (payloads as received, their health, republication).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <functional>
 #include <mutex>
+#include <set>
 #include <thread>
 
+#include "emgPubSubTypes.h"
+#include "healthPubSubTypes.h"
 #include "tentacle/transport/clock.h"
 #include "tentacle/transport/node.h"
 
@@ -317,6 +323,144 @@ TEST(Transport, BadOptionsAreErrors) {
   EXPECT_THROW(Node node(options), TransportError);
   options = Options("");
   EXPECT_THROW(Node node(options), TransportError);
+}
+
+// Polls `done` (under `mutex`) every 10 ms for up to 10 s.
+bool WaitUntilTrue(std::mutex& mutex, const std::function<bool()>& done) {
+  for (int i = 0; i < 1000; ++i) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (done()) return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+TEST(RawEndpoints, HandOverThePayloadAsReceivedWithItsHeaderAndHealth) {
+  Node pub_node(Options("raw-pub"));
+  Node sub_node(Options("raw-sub"));
+  std::mutex mutex;
+  std::vector<std::vector<std::uint8_t>> payloads;
+  std::vector<std::uint64_t> sequences;
+  std::vector<std::uint64_t> lost;
+  auto reader = sub_node.CreateRawReader(
+      topic::kEmgRaw, [&](const SerializedSample& sample, const ReceiveInfo& info) {
+        std::lock_guard<std::mutex> lock(mutex);
+        payloads.emplace_back(sample.data, sample.data + sample.size);
+        sequences.push_back(sample.header->sequence_number());
+        lost.push_back(info.lost_before);
+        EXPECT_EQ(sample.header->source_id(), "raw-pub");
+      });
+  EXPECT_EQ(reader->qos().deadline_ms, QosFor(topic::kEmgRaw).deadline_ms) << "the table's QoS";
+  auto writer = pub_node.CreateWriter<msg::EmgFrame>(topic::kEmgRaw);
+  ASSERT_TRUE(writer->WaitForMatched(1, std::chrono::seconds(10)));
+  ASSERT_TRUE(reader->WaitForMatched(1, std::chrono::seconds(10)));
+  msg::EmgFrame frame;
+  frame.channel_count(2);
+  for (int i = 0; i < 100; ++i) {
+    frame.samples_raw()[0] = static_cast<std::uint16_t>(i * 3);
+    frame.board_sequence(static_cast<std::uint32_t>(i));
+    ASSERT_TRUE(writer->Write(frame));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ASSERT_TRUE(WaitUntilTrue(mutex, [&] { return payloads.size() == 100; }));
+  std::lock_guard<std::mutex> lock(mutex);
+  msg::EmgFramePubSubType type;
+  for (std::size_t i = 0; i < payloads.size(); ++i) {
+    // RTPS encapsulation first (CDR, either endianness, no options), then the CDR body that the
+    // generated type reads back to what was written.
+    ASSERT_GE(payloads[i].size(), 4u);
+    EXPECT_EQ(payloads[i][0], 0);
+    EXPECT_TRUE(payloads[i][1] == 0 || payloads[i][1] == 1);
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(
+        static_cast<std::uint32_t>(payloads[i].size()));
+    std::memcpy(payload.data, payloads[i].data(), payloads[i].size());
+    payload.length = static_cast<std::uint32_t>(payloads[i].size());
+    msg::EmgFrame back;
+    ASSERT_TRUE(type.deserialize(&payload, &back));
+    EXPECT_EQ(back.board_sequence(), i);
+    EXPECT_EQ(back.samples_raw()[0], i * 3);
+    EXPECT_EQ(back.header().sequence_number(), i + 1);
+    EXPECT_EQ(sequences[i], i + 1);
+    EXPECT_EQ(lost[i], 0u);
+  }
+  const auto* snap = Find(sub_node.Snapshot(), topic::kEmgRaw, EndpointRole::kReader);
+  ASSERT_NE(snap, nullptr) << "the raw reader reports health like a typed one";
+  EXPECT_EQ(snap->samples_total, 100u);
+  EXPECT_EQ(snap->samples_lost_total, 0u);
+  EXPECT_GT(snap->latency_p50_us, 0.0);
+}
+
+TEST(RawEndpoints, ReadATypeTheSameNodeAlsoWrites) {
+  // The recorder publishes its own health and records everyone's: one type support serves the
+  // typed writer and the raw reader of tentacle::msg::Health.
+  Node node(Options("raw-self"));
+  std::mutex mutex;
+  std::set<std::string> processes;
+  auto reader = node.CreateRawReader(topic::kHealth, [&](const SerializedSample& sample,
+                                                         const ReceiveInfo&) {
+    msg::HealthPubSubType type;
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(sample.size));
+    std::memcpy(payload.data, sample.data, sample.size);
+    payload.length = static_cast<std::uint32_t>(sample.size);
+    msg::Health health;
+    ASSERT_TRUE(type.deserialize(&payload, &health));
+    std::lock_guard<std::mutex> lock(mutex);
+    processes.insert(health.process().to_string());
+  });
+  Node other(Options("raw-other"));
+  EXPECT_TRUE(WaitUntilTrue(mutex, [&] { return processes.count("raw-self") == 1; }));
+  EXPECT_TRUE(WaitUntilTrue(mutex, [&] { return processes.count("raw-other") == 1; }));
+}
+
+TEST(RawEndpoints, RepublishRecordedBytesWithTheirOwnHeader) {
+  Node replay_node(Options("raw-replay"));
+  Node sub_node(Options("raw-typed-sub"));
+  std::mutex mutex;
+  std::vector<msg::MotorState> received;
+  auto reader = sub_node.CreateReader<msg::MotorState>(
+      topic::kMotorState, [&](const msg::MotorState& state, const ReceiveInfo&) {
+        std::lock_guard<std::mutex> lock(mutex);
+        received.push_back(state);
+      });
+  auto writer = replay_node.CreateRawWriter(topic::kMotorState);
+  EXPECT_EQ(writer->qos().history_depth, QosFor(topic::kMotorState).history_depth);
+  ASSERT_TRUE(writer->WaitForMatched(1, std::chrono::seconds(10)));
+  ASSERT_TRUE(reader->WaitForMatched(1, std::chrono::seconds(10)));
+
+  // "Recorded" bytes: a sample of another process, serialized by the generated type.
+  msg::MotorStatePubSubType type;
+  msg::MotorState recorded;
+  recorded.motor_id(2);
+  recorded.current_ma(123.5F);
+  recorded.header().source_id("actuation");
+  recorded.header().sequence_number(777);
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.m_typeSize);
+  ASSERT_TRUE(type.serialize(&recorded, &payload));
+  for (int i = 0; i < 20; ++i) {
+    ASSERT_TRUE(writer->Write(payload.data, payload.length, 42));
+  }
+  const std::uint8_t garbage[8] = {0, 1, 0, 0, 0xff, 0xff, 0xff, 0xff};
+  EXPECT_FALSE(writer->Write(garbage, 2)) << "shorter than an encapsulation header";
+  EXPECT_FALSE(writer->Write(garbage, sizeof(garbage))) << "no MotorState in 8 bytes";
+  ASSERT_TRUE(WaitUntilTrue(mutex, [&] { return received.size() == 20; }));
+  std::lock_guard<std::mutex> lock(mutex);
+  for (std::size_t i = 0; i < received.size(); ++i) {
+    EXPECT_EQ(received[i].motor_id(), 2);
+    EXPECT_FLOAT_EQ(received[i].current_ma(), 123.5F);
+    EXPECT_EQ(received[i].header().source_id(), "raw-replay");
+    EXPECT_EQ(received[i].header().sequence_number(), i + 1);
+    EXPECT_EQ(received[i].header().origin_time_ns(), 42);
+  }
+}
+
+TEST(RawEndpoints, AnUnknownTopicIsAnError) {
+  Node node(Options("raw-unknown"));
+  EXPECT_THROW(
+      node.CreateRawReader("tentacle/nope", [](const SerializedSample&, const ReceiveInfo&) {}),
+      TransportError);
+  EXPECT_THROW(node.CreateRawWriter("tentacle/nope"), TransportError);
 }
 
 }  // namespace

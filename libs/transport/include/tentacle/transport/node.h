@@ -19,6 +19,7 @@
 #include "tentacle/transport/endpoint.h"
 #include "tentacle/transport/msg_traits.h"  // generated from idl/ at build time
 #include "tentacle/transport/qos_table.h"
+#include "tentacle/transport/raw.h"
 #include "tentacle/transport/writer.h"
 
 namespace tentacle::transport {
@@ -45,6 +46,9 @@ struct EndpointOptions {
   TopicQos qos;  ///< used when use_table is false
   bool report_health = true;
 };
+
+/// A reader of serialized samples (raw.h); the same wrapper as a typed reader.
+using RawReader = Reader<SerializedSample>;
 
 /// A latency the service measures itself, reported with the endpoints in every health sample
 /// (same 2 s window). Record() is thread-safe and allocates nothing.
@@ -77,6 +81,16 @@ class Node {
   std::unique_ptr<Reader<T>> CreateReader(std::string_view topic,
                                           std::function<void(const T&, const ReceiveInfo&)> on_data,
                                           EndpointOptions options = {});
+
+  /// A raw reader of `topic` (any topic of the catalog, tentacle/msg/topic_catalog.h): `on_data`
+  /// runs on a DDS thread for every sample with its payload as received. Throws TransportError
+  /// for a topic the catalog does not know. Allocation-free per sample within the type's bound.
+  std::unique_ptr<RawReader> CreateRawReader(
+      std::string_view topic,
+      std::function<void(const SerializedSample&, const ReceiveInfo&)> on_data,
+      EndpointOptions options = {});
+  /// A raw writer of `topic` (raw.h), with the topic's QoS; TransportError for an unknown topic.
+  std::unique_ptr<RawWriter> CreateRawWriter(std::string_view topic, EndpointOptions options = {});
 
   /// Figures of every endpoint that reports health, as the next health sample will carry them.
   std::vector<EndpointSnapshot> Snapshot();
@@ -112,12 +126,21 @@ class Node {
   std::unique_ptr<detail::HealthReporter> reporter_;
 };
 
+namespace detail {
+/// A new generated type support of T, its type objects registered first (so that discovery
+/// announces the type to generic DDS tools).
+template <class T>
+void* NewTypeSupport() {
+  MsgTraits<T>::RegisterTypeObjects();
+  return new typename MsgTraits<T>::PubSubType();
+}
+}  // namespace detail
+
 template <class T>
 std::unique_ptr<Writer<T>> Node::CreateWriter(std::string_view topic, EndpointOptions options) {
   using PubSub = typename MsgTraits<T>::PubSubType;
-  auto core = MakeWriterCore(
-      topic, PubSub().getName(), [] { return static_cast<void*>(new PubSub()); },
-      detail::OpsFor<T>(), options);
+  auto core = MakeWriterCore(topic, PubSub().getName(), &detail::NewTypeSupport<T>,
+                             detail::OpsFor<T>(), options);
   return std::make_unique<Writer<T>>(std::move(core));
 }
 
@@ -129,9 +152,8 @@ std::unique_ptr<Reader<T>> Node::CreateReader(
   auto erased = [cb = std::move(on_data)](const void* sample, const ReceiveInfo& info) {
     cb(*static_cast<const T*>(sample), info);
   };
-  auto core = MakeReaderCore(
-      topic, PubSub().getName(), [] { return static_cast<void*>(new PubSub()); },
-      detail::OpsFor<T>(), std::move(erased), options);
+  auto core = MakeReaderCore(topic, PubSub().getName(), &detail::NewTypeSupport<T>,
+                             detail::OpsFor<T>(), std::move(erased), options);
   return std::make_unique<Reader<T>>(std::move(core));
 }
 
