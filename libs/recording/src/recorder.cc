@@ -12,6 +12,8 @@
 namespace tentacle::recording {
 namespace {
 
+constexpr std::chrono::milliseconds kBatchPeriod{50};
+
 std::uint64_t RealtimeNs() {
   timespec ts{};
   clock_gettime(CLOCK_REALTIME, &ts);
@@ -88,9 +90,10 @@ void Recorder::WriteLoop() {
   bool unflushed = false;
   try {
     while (true) {
+      // Wakes every 50 ms at most (or when the queue fills up) and writes what came meanwhile.
       const auto wait = std::chrono::duration_cast<std::chrono::milliseconds>(
           next_flush - std::chrono::steady_clock::now());
-      if (queue_.Pop(item, std::max(wait, std::chrono::milliseconds(0)))) {
+      if (queue_.Pop(item, std::clamp(wait, std::chrono::milliseconds(0), kBatchPeriod))) {
         writer_.Write(channel_ids_[item.channel], item.sequence, item.log_time_ns,
                       item.publish_time_ns, item.data.data(), item.data.size());
         counters_[item.channel].written.fetch_add(1, std::memory_order_relaxed);

@@ -74,7 +74,7 @@ bool SampleQueue::Push(std::uint16_t channel, std::uint32_t sequence, std::uint6
   used_ += skip + need;
   if (used_ > peak_) peak_ = used_;
   ++pushed_;
-  const bool wake = waiting_;
+  const bool wake = waiting_ && used_ >= capacity_ / 8;
   lock.unlock();
   if (wake) ready_.notify_one();
   return true;
@@ -85,7 +85,7 @@ bool SampleQueue::Pop(Item& item, std::chrono::milliseconds timeout) {
   if (used_ == 0) {
     if (woken_) return false;
     waiting_ = true;
-    ready_.wait_for(lock, timeout, [&] { return used_ > 0 || woken_; });
+    ready_.wait_for(lock, timeout, [&] { return used_ >= capacity_ / 8 || woken_; });
     waiting_ = false;
     if (used_ == 0) return false;
   }

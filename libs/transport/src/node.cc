@@ -40,10 +40,13 @@ class KeyGuardedType final : public dds::TopicDataType {
     setName(inner_->getName());
     m_typeSize = inner_->m_typeSize;
     m_isGetKeyDefined = inner_->m_isGetKeyDefined;
-    auto_fill_type_object(inner_->auto_fill_type_object());
-    auto_fill_type_information(inner_->auto_fill_type_information());
-    if (inner_->type_identifier()) type_identifier(*inner_->type_identifier());
-    if (inner_->type_object()) type_object(*inner_->type_object());
+    // Discovery carries the type's TypeInformation (identifiers and dependencies; the TypeLookup
+    // server, participant.cc, gives the type objects on request), never the complete TypeObject:
+    // a participant that receives one builds a DynamicType from it in its discovery thread, and
+    // 2.9.1's TypeObjectFactory is not safe for that (a process crashed in
+    // TypeObjectFactory::add_type_identifier while another registered its types).
+    auto_fill_type_object(false);
+    auto_fill_type_information(true);
     if (inner_->type_information()) type_information(*inner_->type_information());
   }
   bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
@@ -100,6 +103,14 @@ class KeyGuardedType final : public dds::TopicDataType {
   std::vector<detail::RawSample*> raw_;
 };
 
+// Every topic type's type objects, registered with Fast DDS's factory once, before the first
+// participant and its discovery threads exist (the factory is not thread-safe in 2.9.1).
+template <class... T>
+void RegisterTypeObjects(const std::tuple<T...>*) {
+  static std::once_flag once;
+  std::call_once(once, [] { (MsgTraits<T>::RegisterTypeObjects(), ...); });
+}
+
 KeyGuardedType& Guarded(const dds::TypeSupport& type) {
   return *static_cast<KeyGuardedType*>(type.get());
 }
@@ -153,6 +164,7 @@ void Node::Impl::RemoveRawSample(const std::string& type_name, detail::RawSample
 
 Node::Node(NodeOptions options) : name_(std::move(options.name)) {
   if (name_.empty()) throw TransportError("node name is empty");
+  RegisterTypeObjects(static_cast<const TopicTypes*>(nullptr));
   RouteFastDdsLog();
   if (name_.size() > 63) throw TransportError("node name '" + name_ + "' is longer than 63");
   domain_id_ = ResolveDomain(options.domain_id);

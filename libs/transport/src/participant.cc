@@ -187,6 +187,10 @@ dds::DomainParticipantQos NodeParticipantQos(const std::string& name, TransportK
     *transport_from_profile = false;
   }
   qos.name(name);
+  // Every endpoint announces its type's XTypes TypeInformation (node.cc, KeyGuardedType), and the
+  // TypeLookup server hands the type objects to whoever asks: generic DDS tools (Fast DDS
+  // Monitor, the DDS recorder) resolve our types from the wire without our IDL.
+  qos.wire_protocol().builtin.typelookup_config.use_server = true;
   return qos;
 }
 

@@ -38,8 +38,10 @@ class SampleQueue {
   bool Push(std::uint16_t channel, std::uint32_t sequence, std::uint64_t publish_time_ns,
             const std::uint8_t* data, std::size_t size);
 
-  /// Takes the oldest sample into `item`, waiting up to `timeout` for one; false when none came
-  /// (or Wake() was called). One consumer thread.
+  /// Takes the oldest sample into `item`. When the queue is empty, waits up to `timeout` (or
+  /// until an eighth of the ring is full, or Wake()), so the consumer wakes to write batches, not
+  /// once per sample (a wake-up per sample cost more CPU than the recording itself); false when
+  /// it is still empty. One consumer thread.
   bool Pop(Item& item, std::chrono::milliseconds timeout);
 
   /// Ends the current and every later wait of Pop once the queue is empty (closing).
