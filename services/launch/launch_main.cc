@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <mutex>
@@ -133,6 +134,18 @@ int main(int argc, char** argv) {
         {"SUMMARY_JSON", summary_json.empty() ? (fs::absolute(run_dir) / "summary.json").string()
                                               : fs::absolute(summary_json).string()},
     };
+    // ${UTC_TIME}: when this launch began, for file names (20261218T000054Z); ${SCENARIO_NAME}:
+    // $SCENARIO's file name without folder and extension, when SCENARIO is set (the recording's
+    // name in deploy/sim-rig/manifest.txtpb).
+    const std::time_t now_s = static_cast<std::time_t>(now_ns / 1'000'000'000);
+    std::tm utc{};
+    gmtime_r(&now_s, &utc);
+    char utc_time[32];
+    std::strftime(utc_time, sizeof(utc_time), "%Y%m%dT%H%M%SZ", &utc);
+    variables.emplace("UTC_TIME", utc_time);
+    if (const char* scenario = std::getenv("SCENARIO"); scenario != nullptr && *scenario != '\0') {
+      variables.emplace("SCENARIO_NAME", fs::path(scenario).stem().string());
+    }
     // Any environment variable can be used too (e.g. DEMO_SECONDS=20 tentacle-launch ...);
     // the launcher's own names win.
     for (char** env = environ; env != nullptr && *env != nullptr; ++env) {

@@ -7,6 +7,7 @@
 // (CLOCK_REALTIME), shared with tentacle-sim-emg.
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <mutex>
@@ -49,6 +50,7 @@ struct SessionInputs {
   double start_at_ns = 0;
   double timeout_s = 120;
   std::string motor_csv;
+  std::string recording;  // the rig recorder's file, named in the summary
   tentacle::config::Scenario scenario;
   std::int64_t t0_ns = 0;
   std::optional<session::MotorLog> motor_log;
@@ -203,7 +205,10 @@ class SessionService {
       motor_log.Close();
       return rec.Summarize();
     });
-    const nlohmann::json json = session::ToJson(summary);
+    nlohmann::json json = session::ToJson(summary);
+    if (!in_.recording.empty()) {
+      json["recording"] = std::filesystem::path(in_.recording).lexically_normal().string();
+    }
     std::printf("SUMMARY %s\n", json.dump().c_str());
     std::fflush(stdout);
     if (!in_.summary_path.empty()) {
@@ -233,6 +238,10 @@ int main(int argc, char** argv) {
   app.flags().AddString("wait-for", "comma list of processes that must be alive first",
                         &in.wait_for);
   app.flags().AddDouble("timeout-s", "give up after this long", &in.timeout_s);
+  app.flags().AddString("recording",
+                        "the rig's recording (tentacle-record --output), named in "
+                        "the summary",
+                        &in.recording);
   app.flags().AddString("motor-csv",
                         "also record the coiling servo as CSV (t_s,current_ma,velocity [the goal],"
                         "rotation_deg,stop_reason,present_velocity; "

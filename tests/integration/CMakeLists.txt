@@ -2,7 +2,16 @@
 # Whole-rig tests take RESOURCE_LOCK rig: never two at a time, whatever else runs beside them.
 set(TENTACLE_RIG_EXECUTABLES tentacle-launch tentacle-sim-emg tentacle-sim-dynamixel
   tentacle-sim-band tentacle-sensing tentacle-control tentacle-actuation tentacle-detection
-  tentacle-haptics tentacle-monitor tentacle-session)
+  tentacle-haptics tentacle-monitor tentacle-session tentacle-record)
+
+# Reads a recording back and checks what every recording must hold (recording_check.h).
+add_library(tentacle_recording_check STATIC recording_check.cc)
+target_compile_options(tentacle_recording_check PRIVATE ${TENTACLE_WARNINGS})
+target_link_libraries(tentacle_recording_check PUBLIC tentacle::mcap tentacle::msgs GTest::gtest)
+
+tentacle_cc_test(NAME record_test SRCS record_test.cc
+  DEPS tentacle::test_support tentacle_recording_check LABELS multiprocess TIMEOUT 180)
+add_dependencies(record_test tentacle-record tentacle-demo-source)
 
 tentacle_cc_test(NAME transport_multiprocess_test SRCS transport_multiprocess_test.cc
   DEPS tentacle::test_support LABELS multiprocess TIMEOUT 180)
@@ -14,7 +23,8 @@ tentacle_cc_test(NAME geometry_tool_test SRCS geometry_tool_test.cc
 add_dependencies(geometry_tool_test tentacle-geometry)
 
 tentacle_cc_test(NAME sim_rig_test SRCS sim_rig_test.cc
-  DEPS tentacle::test_support nlohmann_json::nlohmann_json LABELS multiprocess TIMEOUT 400
+  DEPS tentacle::test_support tentacle_recording_check nlohmann_json::nlohmann_json
+  LABELS multiprocess TIMEOUT 400
   RESOURCE_LOCK rig)
 add_dependencies(sim_rig_test ${TENTACLE_RIG_EXECUTABLES})
 
@@ -29,7 +39,7 @@ tentacle_cc_test(NAME manifests_test SRCS manifests_test.cc DEPS tentacle::test_
 add_dependencies(manifests_test tentacle-launch tentacle-session tentacle-sensing
   tentacle-control tentacle-actuation tentacle-detection tentacle-haptics tentacle-monitor
   tentacle-sim-emg tentacle-sim-dynamixel tentacle-sim-band tentacle-demo-source
-  tentacle-demo-relay)
+  tentacle-demo-relay tentacle-record)
 
 # Three hosts in three network namespaces (needs root; skipped with the reason otherwise).
 tentacle_cc_test(NAME three_host_netns_test SRCS three_host_netns_test.cc

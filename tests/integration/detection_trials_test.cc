@@ -54,7 +54,7 @@ nlohmann::json RunTrial(int seed) {
        "--run-dir", run_dir, "--summary-json", run_dir + "/summary.json", "--start-at-ns",
        std::to_string(t0_ns)},
       {"SCENARIO=" + std::string(TENTACLE_SOURCE_DIR) + "/deploy/scenarios/grasp_trial.txtpb",
-       "SEED=" + std::to_string(seed)},
+       "SEED=" + std::to_string(seed), "RECORDINGS_DIR=" + run_dir},
       run_dir + ".stderr");
   const auto status = launch.Wait(std::chrono::seconds(60));
   EXPECT_TRUE(status.has_value()) << "seed " << seed << ": the rig did not finish in 60 s";

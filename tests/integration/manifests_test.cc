@@ -19,14 +19,31 @@ std::vector<std::string> List(const std::string& manifest, const std::string& ho
 
 TEST(Manifests, SimRigListsEveryService) {
   auto lines = List("sim-rig/manifest.txtpb", "");
-  EXPECT_EQ(lines.size(), 10u);
+  EXPECT_EQ(lines.size(), 11u);
   std::string all;
   for (const auto& l : lines) all += l + "\n";
-  for (const char* name : {"sim-emg:", "sim-dxl:", "sim-band:", "sensing:", "control:",
+  for (const char* name : {"sim-emg:", "sim-dxl:", "sim-band:", "record:", "sensing:", "control:",
                            "actuation:", "detection:", "haptics:", "monitor:", "session:"}) {
     EXPECT_NE(all.find(name), std::string::npos) << name;
   }
   EXPECT_EQ(all.find("${"), std::string::npos) << "unexpanded variable:\n" << all;
+  // The recorder writes build/recordings/<scenario>-<UTC time>.mcap, and the session names the
+  // same file in its summary.
+  auto argument_after = [&](const std::string& service, const std::string& flag) {
+    for (const auto& line : lines) {
+      if (line.rfind(service + ":", 0) != 0) continue;
+      const auto at = line.find(" " + flag + " ");
+      if (at == std::string::npos) return std::string();
+      const auto begin = at + flag.size() + 2;
+      return line.substr(begin, line.find(' ', begin) - begin);
+    }
+    return std::string();
+  };
+  const std::string recording = argument_after("record", "--output");
+  EXPECT_NE(recording.find("/bin/../recordings/sim_rig_grasp-2"), std::string::npos) << recording;
+  EXPECT_EQ(recording.size() - recording.rfind('-'), std::string("-20261218T000000Z.mcap").size())
+      << recording;
+  EXPECT_EQ(argument_after("session", "--recording"), recording);
 }
 
 TEST(Manifests, ThreeHostSplitsTheServices) {

@@ -41,6 +41,7 @@
 
 #include "json_file.h"
 #include "process.h"
+#include "recording_check.h"
 
 namespace tentacle::testing {
 namespace {
@@ -54,7 +55,8 @@ nlohmann::json RunRig(const std::string& scenario, const std::string& domain,
       BinPath("tentacle-launch"),
       {std::string(TENTACLE_SOURCE_DIR) + "/deploy/sim-rig/manifest.txtpb", "--domain", domain,
        "--run-dir", run_dir, "--summary-json", summary},
-      {"SCENARIO=" + std::string(TENTACLE_SOURCE_DIR) + "/deploy/scenarios/" + scenario},
+      {"SCENARIO=" + std::string(TENTACLE_SOURCE_DIR) + "/deploy/scenarios/" + scenario,
+       "RECORDINGS_DIR=" + run_dir},
       run_dir + ".stderr");
   const auto hogs = StartBusyProcesses(busy_processes, 200);
   // The stall witness: how late its 5 ms sleeps wake up, at worst, while the rig runs. Above
@@ -185,10 +187,34 @@ void ExpectGrasp(const nlohmann::json& s) {
   EXPECT_EQ(s["samples_lost"], 0) << s["misses_by_endpoint"].dump();
 }
 
+// The run's recording, as the summary names it: every topic with its schema, the counts the
+// recorder reports, nothing lost, and the streams at their rates (docs/recording.md).
+void ExpectRecording(const nlohmann::json& s) {
+  ASSERT_TRUE(s["recording"].is_string()) << "the summary names no recording";
+  const std::string path = s["recording"];
+  const auto run_dir = std::filesystem::path(s["run_dir"].get<std::string>()).lexically_normal();
+  EXPECT_EQ(path.rfind((run_dir / "sim_rig_grasp-").string(), 0), 0u) << path;
+  const auto facts = ExpectGoodRecording(path, AllTopics(), /*closed=*/true);
+  EXPECT_EQ(facts.sequence_gaps, 0u);
+  EXPECT_EQ(facts.counts.count("lost") ? facts.counts.at("lost") : "", "0");
+  EXPECT_EQ(facts.counts.count("dropped") ? facts.counts.at("dropped") : "", "0");
+  EXPECT_EQ(facts.session.count("scenario") ? facts.session.at("scenario") : "", "sim_rig_grasp");
+  // The 1 kHz streams, and motor_state (two servos at 500 Hz), over their own span.
+  for (const std::string topic :
+       {"tentacle/emg/raw", "tentacle/emg/envelope", "tentacle/control/activation",
+        "tentacle/actuation/motor_state"}) {
+    const std::uint64_t n = facts.messages.count(topic) ? facts.messages.at(topic) : 0;
+    ASSERT_GT(n, 1000u) << topic;
+    EXPECT_NEAR(static_cast<double>(n - 1) / facts.span_s.at(topic), 1000.0, 50.0) << topic;
+  }
+  EXPECT_GT(facts.messages.at("tentacle/detection/contact"), 0u) << "the contact is recorded";
+}
+
 TEST(SimRig, GraspOfThePapersCylinder) {
   nlohmann::json s = RunSteadyRig("sim_rig_grasp.txtpb", "64", "grasp");
   ASSERT_FALSE(s.empty());
   ExpectGrasp(s);
+  ExpectRecording(s);
 }
 
 TEST(SimRig, GraspHoldsWithABusyProcessBeside) {
