@@ -10,7 +10,8 @@ target_compile_options(tentacle_recording_check PRIVATE ${TENTACLE_WARNINGS})
 target_link_libraries(tentacle_recording_check PUBLIC tentacle::mcap tentacle::msgs GTest::gtest)
 
 tentacle_cc_test(NAME record_test SRCS record_test.cc
-  DEPS tentacle::test_support tentacle_recording_check LABELS multiprocess TIMEOUT 180)
+  DEPS tentacle::test_support tentacle_recording_check tentacle::textio LABELS multiprocess
+  TIMEOUT 180)
 add_dependencies(record_test tentacle-record tentacle-demo-source)
 
 tentacle_cc_test(NAME transport_multiprocess_test SRCS transport_multiprocess_test.cc

@@ -8,12 +8,11 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <thread>
 
 #include "process.h"
 #include "recording_check.h"
+#include "tentacle/textio/lines.h"
 
 namespace tentacle::testing {
 namespace {
@@ -29,10 +28,9 @@ std::string Folder() {
 }
 
 std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+  std::string text, error;
+  textio::ReadWholeFile(path, &text, &error);  // "" when missing
+  return text;
 }
 
 std::vector<std::string> RecorderArgs(std::vector<std::string> args) {
