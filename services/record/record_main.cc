@@ -175,10 +175,10 @@ int main(int argc, char** argv) {
               "complete FILE, cut short by a killed recorder, into --output (default "
               "FILE.recovered.mcap), then exit",
               &o.recover);
-  // Above ordinary load, below every service and the session: the readers keep up on a busy
-  // machine without taking time from the loop (docs/realtime.md); the writer thread drops to
-  // the normal scheduler.
-  app.UseRealtime(20, /*has_loop=*/false);
+  // No real time: the recorder is never essential, and at SCHED_FIFO 20 (above ordinary load)
+  // its readers' share of the rig's ~5 000 samples/s made the loop miss deadlines on the 2-vCPU
+  // reference VM; under the default scheduler it takes only what the loop leaves, and a sample
+  // it then loses is counted (docs/recording.md).
   if (auto code = app.Parse(argc, argv)) return *code;
   if (!o.recover.empty()) return Recover(o);
   if (const std::string problem = CheckOptions(o); !problem.empty()) {

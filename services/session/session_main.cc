@@ -20,6 +20,7 @@
 #include "tentacle/config/text_config.h"
 #include "tentacle/session/motor_log.h"
 #include "tentacle/session/summary_json.h"
+#include "tentacle/textio/lines.h"
 #include "tentacle/translate/tentacle_state.h"
 #include "tentacle/transport/clock.h"
 #include "tentacle/transport/health_translate.h"
@@ -51,6 +52,7 @@ struct SessionInputs {
   double timeout_s = 120;
   std::string motor_csv;
   std::string recording;  // the rig recorder's file, named in the summary
+  std::string observers;  // comma list of processes outside the loop's verdict
   tentacle::config::Scenario scenario;
   std::int64_t t0_ns = 0;
   std::optional<session::MotorLog> motor_log;
@@ -93,7 +95,12 @@ class SessionService {
                                 scenario.object().present(), scenario.object().contact_motor_deg(),
                                 kCoilingMotorId,
                                 // Every bus write at 500 Hz, twice over.
-                                static_cast<std::size_t>(plan.duration_s * 1000.0)};
+                                static_cast<std::size_t>(plan.duration_s * 1000.0),
+                                /*observers=*/{}};
+    for (std::string_view name : tentacle::textio::Split(in_.observers, ',')) {
+      if (!tentacle::textio::Trim(name).empty())
+        setup.observers.emplace_back(tentacle::textio::Trim(name));
+    }
     std::mutex mutex;
     session::SessionRecorder rec(setup);
     auto locked = [&mutex](auto&& f) {

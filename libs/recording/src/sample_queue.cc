@@ -32,7 +32,9 @@ SampleQueue::SampleQueue(std::size_t capacity_bytes, Clock clock)
                                 " bytes: at least 4096 are needed");
   }
   if (clock_ == nullptr) throw std::invalid_argument("queue without a clock");
-  ring_ = std::make_unique<std::uint8_t[]>(capacity_);
+  // Not zeroed: its pages are touched (and, under mlockall, locked) as the ring first fills,
+  // not all at once at start.
+  ring_.reset(new std::uint8_t[capacity_]);
 }
 
 void SampleQueue::Read(std::size_t pos, void* out, std::size_t size) const {

@@ -178,9 +178,16 @@ Summary SessionRecorder::Summarize() const {
       const std::uint64_t missed =
           e.deadline_missed_total - std::min(missed_before, e.deadline_missed_total);
       const std::uint64_t lost = e.samples_lost_total - std::min(lost_before, e.samples_lost_total);
-      out.deadline_misses_steady_state += missed;
-      out.samples_lost_steady_state += lost;
-      out.samples_lost_including_startup += e.samples_lost_total;
+      const bool observer = std::find(setup_.observers.begin(), setup_.observers.end(), name) !=
+                            setup_.observers.end();
+      if (observer) {
+        out.observer_deadline_misses_steady_state += missed;
+        out.observer_samples_lost_steady_state += lost;
+      } else {
+        out.deadline_misses_steady_state += missed;
+        out.samples_lost_steady_state += lost;
+        out.samples_lost_including_startup += e.samples_lost_total;
+      }
       if (missed == 0 && e.samples_lost_total == 0) continue;
       out.misses_by_endpoint.push_back({name, e.topic, e.role, missed, lost, e.samples_lost_total});
     }

@@ -52,6 +52,9 @@ nlohmann::json ToJson(const Summary& s) {
                       {"samples_lost", s.samples_lost_steady_state},
                       {"samples_lost_including_startup", s.samples_lost_including_startup},
                       {"misses_by_endpoint", std::move(by_endpoint)},
+                      {"observers",
+                       {{"deadline_misses_steady_state", s.observer_deadline_misses_steady_state},
+                        {"samples_lost", s.observer_samples_lost_steady_state}}},
                       {"emg_to_bus_latency_ms", Latency(s.emg_to_bus_latency, "samples")}};
   if (!s.calibration_reason.empty()) j["calibration_reason"] = s.calibration_reason;
   return j;

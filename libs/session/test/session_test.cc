@@ -295,6 +295,24 @@ TEST(SessionRecorder, MissesAndLossesCountFromSteadyStateLossesAlsoFromStartup) 
   EXPECT_EQ(s.misses_by_endpoint[0].samples_lost_total, 203u);
 }
 
+TEST(SessionRecorder, ObserversMissesAndLossesAreApartFromTheLoops) {
+  SessionSetup setup = MakeSetup();
+  setup.observers = {"record"};
+  SessionRecorder rec(setup);
+  rec.OnHealth(Health("record", 40, 1, 1));
+  rec.OnHealth(Health("control", 20, 0, 0));
+  rec.BeginSteadyState();
+  rec.OnHealth(Health("record", 40, 5, 31));  // 4 misses, 30 lost while the loop kept time
+  rec.OnHealth(Health("control", 20, 1, 0));
+  const Summary s = rec.Summarize();
+  EXPECT_EQ(s.deadline_misses_steady_state, 1u);
+  EXPECT_EQ(s.samples_lost_steady_state, 0u);
+  EXPECT_EQ(s.observer_deadline_misses_steady_state, 4u);
+  EXPECT_EQ(s.observer_samples_lost_steady_state, 30u);
+  ASSERT_EQ(s.misses_by_endpoint.size(), 2u) << "an observer's misses still say where";
+  EXPECT_EQ(s.misses_by_endpoint[1].process, "record");
+}
+
 TEST(SessionRecorder, StartupLossesAloneAreListedButNotSteadyState) {
   SessionRecorder rec(MakeSetup());
   rec.OnHealth(Health("sensing", 10, 5, 7));
@@ -415,7 +433,9 @@ TEST(SummaryJson, KeysAndValuesTheToolsRead) {
   EXPECT_DOUBLE_EQ(j["grip_current_ma"]["max"].get<double>(), 0.0);
   EXPECT_TRUE(j["grip_current_ma"]["steady"].is_null()) << "the squeeze never stopped";
   EXPECT_EQ(j["servo_overloads"], 0);
-  EXPECT_EQ(j.size(), 20u) << j.dump();
+  EXPECT_EQ(j["observers"],
+            nlohmann::json::parse(R"({"deadline_misses_steady_state":0,"samples_lost":0})"));
+  EXPECT_EQ(j.size(), 21u) << j.dump();
 
   const nlohmann::json none = ToJson(SessionRecorder(MakeSetup()).Summarize());
   EXPECT_TRUE(none["contact_detection_delay_ms"].is_null());

@@ -96,6 +96,10 @@ struct SessionSetup {
   double contact_motor_deg = 0.0;  ///< coiling rotation at which the tentacle meets the object
   std::uint32_t coiling_motor_id = 1;
   std::size_t expected_bus_samples = 0;  ///< reserved up front, so recording rarely allocates
+  /// Processes that watch the loop without being part of it (the recorder, tentacle-record):
+  /// their misses and losses are listed and summed apart (Summary::observer_*), not counted as
+  /// the loop's.
+  std::vector<std::string> observers;
 };
 
 /// p50, p99 and max (nearest rank, telemetry::Quantile) of latencies, ms; all 0 when count is 0.
@@ -141,6 +145,8 @@ struct Summary {
   std::uint64_t samples_lost_steady_state = 0;
   std::uint64_t samples_lost_including_startup = 0;
   std::vector<EndpointMisses> misses_by_endpoint;  ///< by process name, then endpoint order
+  std::uint64_t observer_deadline_misses_steady_state = 0;  ///< of SessionSetup::observers
+  std::uint64_t observer_samples_lost_steady_state = 0;
   LatencyStatsMs emg_to_bus_latency;
 };
 
