@@ -246,9 +246,12 @@ int main(int argc, char** argv) {
                         &in.wait_for);
   app.flags().AddDouble("timeout-s", "give up after this long", &in.timeout_s);
   app.flags().AddString("recording",
-                        "the rig's recording (tentacle-record --output), named in "
-                        "the summary",
+                        "the rig's recording (tentacle-record --output), named in the summary",
                         &in.recording);
+  app.flags().AddString("observers",
+                        "comma list of processes (the recorder) whose misses and losses are "
+                        "summed apart from the loop's",
+                        &in.observers);
   app.flags().AddString("motor-csv",
                         "also record the coiling servo as CSV (t_s,current_ma,velocity [the goal],"
                         "rotation_deg,stop_reason,present_velocity; "
