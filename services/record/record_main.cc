@@ -71,6 +71,20 @@ mcap::Compression CompressionOf(const RecordOptions& o) {
   return o.compression == "none" ? mcap::Compression::kNone : mcap::Compression::kZstd;
 }
 
+// The recorder's reader QoS: the table's, but best effort on the streams (100 Hz and more). A
+// reliable reader that falls behind gets repairs resent by the publishers' threads, in the
+// loop's processes; a best-effort one costs the publishers no acknowledgements and no repairs,
+// and what it misses is counted as lost all the same (the headers' sequence numbers).
+transport::EndpointOptions ReaderOptions(const std::string& topic) {
+  transport::EndpointOptions options;
+  options.qos = transport::QosFor(topic);
+  if (options.qos.nominal_rate_hz >= 100) {
+    options.use_table = false;
+    options.qos.reliability = transport::Reliability::kBestEffort;
+  }
+  return options;
+}
+
 class RecordService {
  public:
   RecordService(tentacle::app::App& app, transport::Node& node,
@@ -82,7 +96,8 @@ class RecordService {
           [this, i](const transport::SerializedSample& sample, const transport::ReceiveInfo& info) {
             recorder_.OnSample(i, sample.header->sequence_number(), sample.header->source_time_ns(),
                                sample.data, sample.size, info.lost_before);
-          }));
+          },
+          ReaderOptions(topics[i].topic)));
     }
     spdlog::info("recording {} topic(s) to {}", topics.size(), recorder_.path());
   }

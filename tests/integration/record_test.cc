@@ -75,6 +75,7 @@ TEST_F(RecordTest, ASigtermClosesACompleteFileWithTheRecordersCounts) {
   EXPECT_EQ(*status, 0) << ReadText(log);
 
   const auto facts = ExpectGoodRecording(file, {kEmgRaw, kHealth}, /*closed=*/true);
+  // One 1 kHz stream: nothing lost (the rig's ~5 000 samples/s are sim_rig_test's).
   EXPECT_EQ(facts.sequence_gaps, 0u);
   EXPECT_EQ(facts.counts.count("lost") ? facts.counts.at("lost") : "", "0");
   EXPECT_EQ(facts.counts.count("dropped") ? facts.counts.at("dropped") : "", "0");

@@ -112,6 +112,7 @@ RecordingFacts ExpectGoodRecording(const std::string& path, const std::vector<st
     auto& last = last_sequence[{m.channel_id, header.source_id().to_string()}];
     if (last != 0 && header.sequence_number() > last + 1) {
       facts.sequence_gaps += header.sequence_number() - last - 1;
+      facts.gaps[topic_of[m.channel_id]] += header.sequence_number() - last - 1;
     }
     last = header.sequence_number();
     return true;

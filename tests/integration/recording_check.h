@@ -19,6 +19,7 @@ struct RecordingFacts {
   std::map<std::string, std::string> session;     ///< the "session" metadata
   std::map<std::string, std::string> counts;      ///< the "recording" metadata ({} when absent)
   std::uint64_t sequence_gaps = 0;                ///< samples missing in the writers' sequences
+  std::map<std::string, std::uint64_t> gaps;      ///< the same, per topic
 };
 
 /// Reads `path` and checks it (EXPECT_*); `topics` are those it must have a channel for.
