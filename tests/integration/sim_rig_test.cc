@@ -190,8 +190,8 @@ void ExpectGrasp(const nlohmann::json& s) {
 // The run's recording, as the summary names it: every topic with its schema, the counts the
 // recorder reports, what it lost exactly the gaps in the file, nothing dropped by its queue, and
 // the streams at their rates (docs/recording.md). Its losses are printed, not held to 0: on the
-// 2-vCPU reference VM the recorder, under the default scheduler beside the real-time loop,
-// loses a few per cent of the rig's ~5 000 samples/s (docs/recording.md, "Its cost").
+// 2-vCPU reference VM the recorder, at nice 10 beside the real-time loop, loses up to a few per
+// cent of the rig's ~5 000 samples/s (docs/recording.md, "Its cost").
 void ExpectRecording(const nlohmann::json& s) {
   ASSERT_TRUE(s["recording"].is_string()) << "the summary names no recording";
   const std::string path = s["recording"];
