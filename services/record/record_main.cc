@@ -71,17 +71,19 @@ mcap::Compression CompressionOf(const RecordOptions& o) {
   return o.compression == "none" ? mcap::Compression::kNone : mcap::Compression::kZstd;
 }
 
-// The recorder's reader QoS: the table's, but best effort on the streams (100 Hz and more). A
-// reliable reader that falls behind gets repairs resent by the publishers' threads, in the
-// loop's processes; a best-effort one costs the publishers no acknowledgements and no repairs,
-// and what it misses is counted as lost all the same (the headers' sequence numbers).
+// The recorder's reader QoS: the table's deadline, depth and liveliness, but best effort and
+// volatile on every topic, so that no publisher ever waits for the recorder. A reliable reader
+// that falls behind makes a reliable writer whose history is full of unacknowledged samples
+// block in write (up to its max_blocking_time): the rig's grasp lost its contact cue that way
+// (haptics' TactorState writer stalled behind the recorder). What a best-effort reader misses
+// is counted as lost all the same (the headers' sequence numbers); a transient-local topic's
+// last sample from before the recorder started is not recorded.
 transport::EndpointOptions ReaderOptions(const std::string& topic) {
   transport::EndpointOptions options;
+  options.use_table = false;
   options.qos = transport::QosFor(topic);
-  if (options.qos.nominal_rate_hz >= 100) {
-    options.use_table = false;
-    options.qos.reliability = transport::Reliability::kBestEffort;
-  }
+  options.qos.reliability = transport::Reliability::kBestEffort;
+  options.qos.durability = transport::Durability::kVolatile;
   return options;
 }
 
