@@ -13,6 +13,7 @@ packages=(
   clang-format git
   libzstd-dev zlib1g-dev
   nodejs npm
+  python3-pandas python3-matplotlib python3-numpy
 )
 
 # Packages whose command may come from another package: NodeSource's nodejs ships npm itself and
