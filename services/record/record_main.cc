@@ -17,6 +17,7 @@
 #include "tentacle/app/service.h"
 #include "tentacle/mcap/recover.h"
 #include "tentacle/msg/topic_catalog.h"
+#include "tentacle/recording/delivery_batcher.h"
 #include "tentacle/recording/recorder.h"
 #include "tentacle/recording/session_metadata.h"
 #include "tentacle/transport/clock.h"
@@ -32,6 +33,7 @@ struct RecordOptions {
   std::string recover;
   int queue_mb = 64;
   int flush_ms = 1000;
+  int batch_ms = 10;
 };
 
 // The catalog's topics, all or those of --topics; "" or the first unknown one in `problem`.
@@ -62,6 +64,7 @@ std::string CheckOptions(const RecordOptions& o) {
   if (o.flush_ms < 10 || o.flush_ms > 1000) {
     return "--flush-ms: 10..1000 (a killed recorder loses at most this much)";
   }
+  if (o.batch_ms < 0 || o.batch_ms > 100) return "--batch-ms: 0..100 (0: a sample at a time)";
   std::string problem;
   SelectTopics(o.topics, &problem);
   return problem;
@@ -71,33 +74,47 @@ mcap::Compression CompressionOf(const RecordOptions& o) {
   return o.compression == "none" ? mcap::Compression::kNone : mcap::Compression::kZstd;
 }
 
-// The recorder's reader QoS: the table's deadline, depth and liveliness, but best effort and
-// volatile on every topic, so that no publisher ever waits for the recorder. A reliable reader
-// that falls behind makes a reliable writer whose history is full of unacknowledged samples
-// block in write (up to its max_blocking_time): the rig's grasp lost its contact cue that way
-// (haptics' TactorState writer stalled behind the recorder). What a best-effort reader misses
-// is counted as lost all the same (the headers' sequence numbers); a transient-local topic's
-// last sample from before the recorder started is not recorded.
+// The recorder's reader QoS: the table's depth and liveliness, but best effort and volatile on
+// every topic, so that no publisher ever waits for the recorder. A reliable reader that falls
+// behind makes a reliable writer whose history is full of unacknowledged samples block in write
+// (up to its max_blocking_time): the rig's grasp lost its contact cue that way (haptics'
+// TactorState writer stalled behind the recorder). What a best-effort reader misses is counted
+// as lost all the same (the headers' sequence numbers); a transient-local topic's last sample
+// from before the recorder started is not recorded. No data sharing: through the shared-memory
+// port, what the recorder has not taken yet waits in its port's queue (8 192 messages, the
+// transport's), not in the writer's history, which the writer overwrites after 100 ms. No deadline:
+// the recorder takes its samples in batches, late by design; the loop's processes judge the
+// deadlines. Automatic liveliness with no lease (compatible with any writer's): a reader with a
+// lease asserts the writer's liveliness on every sample, and Fast DDS 2.9 then re-arms a timer and
+// wakes its event thread, once per sample (perf: half the recorder's context switches). The
+// recorder needs no liveliness: what it misses shows as gaps.
 transport::EndpointOptions ReaderOptions(const std::string& topic) {
   transport::EndpointOptions options;
   options.use_table = false;
   options.qos = transport::QosFor(topic);
   options.qos.reliability = transport::Reliability::kBestEffort;
   options.qos.durability = transport::Durability::kVolatile;
+  options.qos.deadline_ms = 0;
+  options.qos.liveliness = transport::Liveliness::kAutomatic;
+  options.qos.lease_ms = 0;
+  options.data_sharing = false;
   return options;
 }
 
 class RecordService {
  public:
   RecordService(tentacle::app::App& app, transport::Node& node,
-                std::vector<recording::RecordedTopic> topics, recording::RecorderOptions options)
-      : app_(app), recorder_(topics, std::move(options)) {
+                std::vector<recording::RecordedTopic> topics, recording::RecorderOptions options,
+                int batch_ms)
+      : app_(app), recorder_(topics, std::move(options)), batch_ms_(batch_ms) {
     for (std::size_t i = 0; i < topics.size(); ++i) {
       readers_.push_back(node.CreateRawReader(
           topics[i].topic,
           [this, i](const transport::SerializedSample& sample, const transport::ReceiveInfo& info) {
+            const std::int64_t start_ns = transport::MonotonicNs();
             recorder_.OnSample(i, sample.header->sequence_number(), sample.header->source_time_ns(),
                                sample.data, sample.size, info.lost_before);
+            if (batch_ms_ > 0) Batcher().AfterDelivery(start_ns);
           },
           ReaderOptions(topics[i].topic)));
     }
@@ -141,9 +158,16 @@ class RecordService {
   }
 
  private:
+  // One batcher per receiving thread (the shared-memory port's, and UDP's for other hosts).
+  recording::DeliveryBatcher& Batcher() const {
+    thread_local recording::DeliveryBatcher batcher{std::chrono::milliseconds(batch_ms_)};
+    return batcher;
+  }
+
   tentacle::app::App& app_;
   const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   recording::Recorder recorder_;
+  const int batch_ms_;
   std::vector<std::unique_ptr<transport::RawReader>> readers_;  // destroyed first
 };
 
@@ -188,6 +212,9 @@ int main(int argc, char** argv) {
               &o.config_files);
   f.AddInt("queue-mb", "MiB of samples held for a slow disk before any is dropped", &o.queue_mb);
   f.AddInt("flush-ms", "a chunk is written and flushed at least this often, ms", &o.flush_ms);
+  f.AddInt("batch-ms",
+           "the receive thread takes deliveries in batches this far apart, ms (0: one at a time)",
+           &o.batch_ms);
   f.AddString("recover",
               "complete FILE, cut short by a killed recorder, into --output (default "
               "FILE.recovered.mcap), then exit",
@@ -239,7 +266,7 @@ int main(int argc, char** argv) {
   options.queue_bytes = static_cast<std::size_t>(o.queue_mb) << 20;
   options.flush_period = std::chrono::milliseconds(o.flush_ms);
   return tentacle::app::RunWithNode(app, [&](transport::Node& node) {
-    RecordService service(app, node, std::move(topics), std::move(options));
+    RecordService service(app, node, std::move(topics), std::move(options), o.batch_ms);
     return service.Run();
   });
 }

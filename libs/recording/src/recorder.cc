@@ -85,6 +85,7 @@ void Recorder::WriteLoop() {
   // Disk and compression never compete with the real-time threads of the process.
   sched_param normal{};
   pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
+  if (!queue_.Prefault()) spdlog::debug("recorder: the kernel cannot prefault the queue");
   SampleQueue::Item item;
   auto next_flush = std::chrono::steady_clock::now() + options_.flush_period;
   bool unflushed = false;

@@ -3,7 +3,11 @@
 // skipped (marked, or implicit when shorter than a header) and it goes to the start.
 #include "tentacle/recording/sample_queue.h"
 
+#include <sys/mman.h>
+
+#include <cstdlib>
 #include <cstring>
+#include <new>
 #include <stdexcept>
 
 namespace tentacle::recording {
@@ -22,6 +26,7 @@ namespace {
 constexpr std::size_t kRecordBytes = 32;
 static_assert(sizeof(std::uint64_t) * 4 == kRecordBytes);
 constexpr std::size_t Padded(std::size_t bytes) { return (bytes + 7) & ~std::size_t{7}; }
+constexpr std::size_t kPage = 4096;
 }  // namespace
 
 SampleQueue::SampleQueue(std::size_t capacity_bytes, Clock clock)
@@ -32,9 +37,22 @@ SampleQueue::SampleQueue(std::size_t capacity_bytes, Clock clock)
                                 " bytes: at least 4096 are needed");
   }
   if (clock_ == nullptr) throw std::invalid_argument("queue without a clock");
-  // Not zeroed: its pages are touched (and, under mlockall, locked) as the ring first fills,
-  // not all at once at start.
-  ring_.reset(new std::uint8_t[capacity_]);
+  // Not zeroed: its pages are touched as the ring first fills or by Prefault, not all at once
+  // at start. Page-aligned, rounded up to whole pages, for madvise.
+  const std::size_t bytes = (capacity_ + kPage - 1) / kPage * kPage;
+  ring_.reset(static_cast<std::uint8_t*>(std::aligned_alloc(kPage, bytes)));
+  if (!ring_) throw std::bad_alloc();
+}
+
+void SampleQueue::FreeRing::operator()(std::uint8_t* ring) const noexcept { std::free(ring); }
+
+bool SampleQueue::Prefault() noexcept {
+#ifdef MADV_POPULATE_WRITE
+  const std::size_t bytes = (capacity_ + kPage - 1) / kPage * kPage;
+  return madvise(ring_.get(), bytes, MADV_POPULATE_WRITE) == 0;
+#else
+  return false;
+#endif
 }
 
 void SampleQueue::Read(std::size_t pos, void* out, std::size_t size) const {

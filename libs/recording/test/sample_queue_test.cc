@@ -1,6 +1,6 @@
 // Unit tests of the recorder's hand-over queue: order and content through many wrap-arounds,
 // drops counted (never blocking) when full, log times stamped in queue order from several
-// threads, no allocation in Push or in a steady-state Pop, and Wake ending a wait.
+// threads, no allocation in Push or in a steady-state Pop, Wake ending a wait, and Prefault.
 #include "tentacle/recording/sample_queue.h"
 
 #include <gtest/gtest.h>
@@ -129,6 +129,21 @@ TEST(SampleQueue, WakeEndsAWaitOnceEmpty) {
 
 TEST(SampleQueue, RefusesATinyRing) {
   EXPECT_THROW(SampleQueue(100, &FakeClock), std::invalid_argument);
+}
+
+// Debian 12's kernel (6.1) and later have MADV_POPULATE_WRITE; the queue's contents survive it.
+TEST(SampleQueue, PrefaultKeepsWhatIsQueued) {
+  SampleQueue queue(1 << 20, &FakeClock);
+  const auto before = Payload(300, 3);
+  ASSERT_TRUE(queue.Push(1, 7, 70, before.data(), before.size()));
+  EXPECT_TRUE(queue.Prefault());
+  const auto after = Payload(500, 9);
+  ASSERT_TRUE(queue.Push(2, 8, 80, after.data(), after.size()));
+  SampleQueue::Item item;
+  ASSERT_TRUE(queue.Pop(item, std::chrono::milliseconds(0)));
+  EXPECT_EQ(item.data, before);
+  ASSERT_TRUE(queue.Pop(item, std::chrono::milliseconds(0)));
+  EXPECT_EQ(item.data, after);
 }
 
 }  // namespace

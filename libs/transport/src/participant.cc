@@ -142,6 +142,12 @@ void ApplyTransport(dds::DomainParticipantQos& qos, TransportKind kind) {
     auto descriptor = std::make_shared<SharedMemTransportDescriptor>();
     // The 512 KiB default recycles buffers still in use at 1 kHz with reliable history.
     descriptor->segment_size(4 * 1024 * 1024);
+    // The capacity of the process's receive ports and, in 2.9, also the most buffers its segment
+    // holds at once (SharedMemManager's max_allocations): with the default 512, a reader that
+    // took its samples 250 ms late (the recorder on a busy machine, docs/recording.md) lost
+    // those of every process publishing 2 000 samples/s. 8 192: 4 s of such a process, 1.6 s of
+    // the whole rig at the recorder's port; ~0.5 MB per process.
+    descriptor->port_queue_capacity(8192);
     return descriptor;
   };
   auto loopback_udp = [&]() {

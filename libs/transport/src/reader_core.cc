@@ -40,7 +40,7 @@ class DdsReaderCore final : public ReaderCore, public dds::DataReaderListener {
         ReturnCode_t::RETCODE_OK) {
       qos_ = FromReaderQos(topic_name, rqos, qos_);
     }
-    if (!impl_->data_sharing) rqos.data_sharing().off();
+    if (!impl_->data_sharing || !options.data_sharing) rqos.data_sharing().off();
     deadlines_.set_period_ns(static_cast<std::int64_t>(qos_.deadline_ms * 1e6));
     sample_ = ops_.create();
     rate_.Start(MonotonicNs());

@@ -36,7 +36,7 @@ class DdsWriterCore final : public WriterCore, public dds::DataWriterListener {
         ReturnCode_t::RETCODE_OK) {
       qos_ = FromWriterQos(topic_name, wqos, qos_);  // an XML profile named after the topic
     }
-    if (!impl_->data_sharing) wqos.data_sharing().off();
+    if (!impl_->data_sharing || !options.data_sharing) wqos.data_sharing().off();
     type_ = impl_->Type(type_name);
     keyed_ = type_->m_isGetKeyDefined;
     deadlines_.set_period_ns(static_cast<std::int64_t>(qos_.deadline_ms * 1e6));

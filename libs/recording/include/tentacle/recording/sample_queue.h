@@ -53,6 +53,13 @@ class SampleQueue {
   std::size_t peak_bytes() const;
   std::size_t capacity_bytes() const { return capacity_; }
 
+  /// Has the kernel back every page of the ring now, without touching its contents
+  /// (madvise MADV_POPULATE_WRITE, Linux 5.14), so that the receiving threads never take a page
+  /// fault on it: on the reference VM those were a twentieth of the recorder's cost while the
+  /// ring first filled. Safe beside Push; run by the recorder's writer thread at start. False
+  /// when the kernel cannot (the pages then come as the ring fills).
+  bool Prefault() noexcept;
+
  private:
   struct Record;
   void Read(std::size_t pos, void* out, std::size_t size) const;
@@ -60,7 +67,10 @@ class SampleQueue {
 
   const std::size_t capacity_;
   const Clock clock_;
-  std::unique_ptr<std::uint8_t[]> ring_;
+  struct FreeRing {
+    void operator()(std::uint8_t* ring) const noexcept;
+  };
+  std::unique_ptr<std::uint8_t, FreeRing> ring_;  // page-aligned (Prefault)
   mutable std::mutex mutex_;
   std::condition_variable ready_;
   std::size_t head_ = 0;  // next record to read

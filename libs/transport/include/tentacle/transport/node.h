@@ -45,6 +45,10 @@ struct EndpointOptions {
   bool use_table = true;
   TopicQos qos;  ///< used when use_table is false
   bool report_health = true;
+  /// Same-host delivery through Fast DDS data sharing when the transport allows it. Off: through
+  /// the participant's shared-memory port, so that a reader that takes its deliveries late is
+  /// bounded by that port's queue (8 192 messages), not by the writer's history.
+  bool data_sharing = true;
 };
 
 /// A reader of serialized samples (raw.h); the same wrapper as a typed reader.
