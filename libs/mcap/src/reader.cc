@@ -148,8 +148,7 @@ void Reader::Validator::Run() {
           OnChannel(f, pos, place_, false);
           break;
         case internal::kMessage:
-          OnMessage(f, pos, place_);
-          r_.items_.push_back({false, pos});
+          r_.items_.push_back({false, pos, OnMessage(f, pos, place_).log_time});
           break;
         case internal::kChunk:
           OnChunk(f, pos, rec);
@@ -371,8 +370,8 @@ void Reader::Validator::OnChunk(Fields& f, std::uint64_t offset, const RecordFra
          "Chunk says its messages span " + std::to_string(c.message_start_time) + ".." +
              std::to_string(c.message_end_time) + " ns, they span " + std::to_string(first) + ".." +
              std::to_string(last));
+  r_.items_.push_back({true, offset, c.message_end_time});
   chunks_.emplace(offset, std::move(info));
-  r_.items_.push_back({true, offset});
   last_chunk_ = offset;
 }
 
@@ -666,10 +665,16 @@ Reader::~Reader() {
 void Reader::Validate() { Validator(*this).Run(); }
 
 void Reader::ForEachMessage(const std::function<bool(const MessageView&)>& on_message) const {
+  ForEachMessageFrom(0, on_message);
+}
+
+void Reader::ForEachMessageFrom(std::uint64_t log_time,
+                                const std::function<bool(const MessageView&)>& on_message) const {
   internal::ChunkDecoder decoder;
   Place place;
   place.name = &name_;
   for (const Item& item : items_) {
+    if (item.end_time < log_time) continue;
     const RecordFrame rec = internal::FrameAt(data_, size_, item.offset, place, "file");
     Fields f(rec.content, rec.length, rec.op, item.offset, place);
     if (!item.chunk) {

@@ -281,6 +281,38 @@ TEST(Writer, WriteFailingMidFileIsNamedAndSticks) {
 // The summary, walked from the bytes: chunk indexes point at chunk records of their length,
 // message index offsets at message index records of their channel, and each entry of those at a
 // message record of that channel and log time inside the (uncompressed) chunk.
+// The seek: chunks that end before the time are skipped, the first one that reaches it is
+// delivered whole (the caller filters).
+TEST(Reader, ForEachMessageFromSkipsChunksThatEndBefore) {
+  const std::string path = TempPath("seek.mcap");
+  {
+    Writer writer(path);
+    const std::uint16_t schema = writer.AddSchema("m::S", "omgidl", "module m { struct S {}; };");
+    const std::uint16_t channel = writer.AddChannel(schema, "t", "cdr", {});
+    const std::uint8_t byte = 7;
+    for (std::uint32_t i = 0; i < 50; ++i) {
+      writer.Write(channel, i, 1000u * i, 1000u * i, &byte, 1);
+      if (i % 10 == 9) writer.FlushChunk();
+    }
+    writer.Close();
+  }
+  const Reader reader(path);
+  std::vector<std::uint64_t> times;
+  reader.ForEachMessageFrom(25000, [&](const MessageView& m) {
+    times.push_back(m.log_time);
+    return true;
+  });
+  ASSERT_EQ(times.size(), 30u);
+  EXPECT_EQ(times.front(), 20000u);
+  EXPECT_EQ(times.back(), 49000u);
+  std::size_t all = 0;
+  reader.ForEachMessageFrom(0, [&](const MessageView&) { return ++all > 0; });
+  EXPECT_EQ(all, 50u);
+  std::size_t none = 0;
+  reader.ForEachMessageFrom(49001, [&](const MessageView&) { return ++none > 0; });
+  EXPECT_EQ(none, 0u);
+}
+
 TEST(Summary, IndexesPointAtTheirRecords) {
   const std::string path = TempPath("index.mcap");
   const SampleFile sample = WriteSample(path, Options(Compression::kNone, 4096), 2000);

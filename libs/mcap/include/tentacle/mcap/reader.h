@@ -49,11 +49,18 @@ class Reader {
 
   /// Every message in file order, chunks decompressed and CRC-checked; return false to stop.
   void ForEachMessage(const std::function<bool(const MessageView&)>& on_message) const;
+  /// The same, skipping every chunk (and top-level message) whose messages all have log times
+  /// before `log_time` (ns) without decompressing it: a seek on the chunks' time ranges, which
+  /// the constructor checked against the chunk index. Chunks it does not skip are delivered whole,
+  /// so earlier messages may still come: the caller filters.
+  void ForEachMessageFrom(std::uint64_t log_time,
+                          const std::function<bool(const MessageView&)>& on_message) const;
 
  private:
   struct Item {  // where messages are: a top-level Message record or a Chunk record
     bool chunk = false;
     std::uint64_t offset = 0;  // of the record's opcode
+    std::uint64_t end_time = 0;  // the latest log time of its messages, ns
   };
   class Validator;
 
