@@ -59,7 +59,7 @@ class Reader {
  private:
   struct Item {  // where messages are: a top-level Message record or a Chunk record
     bool chunk = false;
-    std::uint64_t offset = 0;  // of the record's opcode
+    std::uint64_t offset = 0;    // of the record's opcode
     std::uint64_t end_time = 0;  // the latest log time of its messages, ns
   };
   class Validator;
