@@ -67,3 +67,17 @@ tentacle_cc_test(NAME service_cli_test SRCS service_cli_test.cc DEPS tentacle::t
   LABELS tool TIMEOUT 120)
 add_dependencies(service_cli_test tentacle-sensing tentacle-control tentacle-actuation
   tentacle-detection tentacle-haptics)
+
+# Replay: tentacle-replay into a live tentacle-detection (the recorded contact within one bus
+# sample) and tentacle-monitor (the recorded rates, at --rate 1 and 2), on the fixture
+# tests/data/replay_grasp.mcap; replay_fixture_cut makes that fixture out of a rig recording
+# (tests/data/make-replay-fixture.sh), and is not a test.
+if(TENTACLE_BUILD_TESTS)
+  add_executable(replay_fixture_cut replay_fixture_cut.cc)
+  target_compile_options(replay_fixture_cut PRIVATE ${TENTACLE_WARNINGS})
+  target_link_libraries(replay_fixture_cut PRIVATE tentacle::mcap tentacle::msgs)
+endif()
+tentacle_cc_test(NAME replay_test SRCS replay_test.cc
+  DEPS tentacle::test_support tentacle::transport tentacle::mcap nlohmann_json::nlohmann_json
+  LABELS multiprocess TIMEOUT 120 RESOURCE_LOCK rig)
+add_dependencies(replay_test tentacle-replay tentacle-detection tentacle-monitor)
