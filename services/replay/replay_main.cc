@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
   f.AddString("topics", "comma list of topics to replay (default: every Tentacle topic in FILE)",
               &topics);
   f.AddDouble("start", "replay from this many s after the file's first message", &options.start_s);
-  f.AddDouble("end", "replay up to this many s after the file's first message (default: the end)",
+  f.AddDouble("end", "replay up to this many s after the file's first message (< 0: to the end)",
               &options.end_s);
   f.AddInt("wait-matched-ms", "wait at most this long for every writer to match a reader, ms",
            &wait_matched_ms);
