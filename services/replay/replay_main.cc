@@ -9,7 +9,6 @@
 // that cannot be replayed, a topic the file lacks); 2 bad command line.
 #include <chrono>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -17,6 +16,7 @@
 
 #include "tentacle/app/service.h"
 #include "tentacle/mcap/reader.h"
+#include "tentacle/recording/session_metadata.h"  // SplitList
 #include "tentacle/replay/replayer.h"
 
 namespace {
@@ -24,15 +24,6 @@ namespace {
 namespace transport = tentacle::transport;
 namespace replay = tentacle::replay;
 using Steady = std::chrono::steady_clock;
-
-std::vector<std::string> SplitList(const std::string& list) {
-  std::vector<std::string> items;
-  std::stringstream in(list);
-  for (std::string item; std::getline(in, item, ',');) {
-    if (!item.empty()) items.push_back(item);
-  }
-  return items;
-}
 
 class WriterSink : public replay::Sink {
  public:
@@ -118,7 +109,7 @@ int main(int argc, char** argv) {
            &wait_matched_ms);
   if (auto code = app.Parse(argc, argv)) return *code;
   if (files.size() != 1) return app.UsageError("give exactly one FILE (the MCAP recording)");
-  options.topics = SplitList(topics);
+  options.topics = tentacle::recording::SplitList(topics);
   if (const std::string problem = replay::Validate(options); !problem.empty()) {
     return app.UsageError(problem);
   }

@@ -164,6 +164,22 @@ class RecordingSink : public Sink {
   Clock& clock_;
 };
 
+// Replays `path` into a RecordingSink on `clock`.
+struct Replayed {
+  ReplayStats stats;
+  std::vector<Published> out;
+};
+Replayed ReplayFile(const std::string& path, const ReplayOptions& options = {},
+                    FakeClock clock = {}) {
+  const mcap::Reader reader(path);
+  const Replayer replayer(reader, path, options);
+  RecordingSink sink(clock);
+  Replayed r;
+  r.stats = replayer.Run(sink, clock);
+  r.out = std::move(sink.out);
+  return r;
+}
+
 TEST(ReplayOptions, BadOptionsNameTheFlag) {
   ReplayOptions o;
   EXPECT_EQ(Validate(o), "");
@@ -220,33 +236,26 @@ TEST(Plan, EveryKnownTopicByDefaultAndNewerOnesSkipped) {
   EXPECT_NE(ErrorOf(path, unknown).find("is not a topic this build knows"), std::string::npos);
 }
 
+// A recording of one message on one channel.
+std::string OneMessage(const std::string& name, const std::string& topic, const std::string& type,
+                       const std::string& encoding = "cdr") {
+  Recording r(name);
+  r.Write(r.Channel(topic, type, encoding), {1}, kT0, kT0);
+  return r.Close();
+}
+
 TEST(Plan, ChannelsThatCannotBeReplayedAreNamed) {
-  {
-    Recording r("json.mcap");
-    const auto c = r.Channel(kMotor, "tentacle::msg::MotorState", "json");
-    r.Write(c, {1}, kT0, kT0);
-    const std::string path = r.Close();
-    EXPECT_EQ(ErrorOf(path, {}), path + ": channel 1 (" + kMotor +
-                                     "): message encoding 'json' is not cdr (the serialized "
-                                     "samples DDS carries)");
-  }
-  {
-    Recording r("schema.mcap");
-    const auto c = r.Channel(kMotor, "tentacle::msg::EmgFrame");
-    r.Write(c, {1}, kT0, kT0);
-    const std::string path = r.Close();
-    EXPECT_EQ(ErrorOf(path, {}), path + ": channel 1 (" + kMotor +
+  const std::string json = OneMessage("json.mcap", kMotor, "tentacle::msg::MotorState", "json");
+  EXPECT_EQ(ErrorOf(json, {}), json + ": channel 1 (" + kMotor +
+                                   "): message encoding 'json' is not cdr (the serialized samples "
+                                   "DDS carries)");
+  const std::string schema = OneMessage("schema.mcap", kMotor, "tentacle::msg::EmgFrame");
+  EXPECT_EQ(ErrorOf(schema, {}), schema + ": channel 1 (" + kMotor +
                                      "): schema 'tentacle::msg::EmgFrame' is not the topic's type "
                                      "tentacle::msg::MotorState");
-  }
-  {
-    Recording r("none.mcap");
-    const auto c = r.Channel("other/topic", "x::Y");
-    r.Write(c, {1}, kT0, kT0);
-    const std::string path = r.Close();
-    EXPECT_EQ(ErrorOf(path, {}),
-              path + ": no channel of a Tentacle topic to replay; it has: other/topic");
-  }
+  const std::string none = OneMessage("none.mcap", "other/topic", "x::Y");
+  EXPECT_EQ(ErrorOf(none, {}),
+            none + ": no channel of a Tentacle topic to replay; it has: other/topic");
   const std::string path = TwoStreams("past.mcap", 1000);
   ReplayOptions late;
   late.start_s = 5;
@@ -259,14 +268,10 @@ TEST(Plan, ChannelsThatCannotBeReplayedAreNamed) {
 
 TEST(Run, PublishTimeOrderAcrossChannels) {
   const std::string path = TwoStreams("order.mcap", 2000);
-  const mcap::Reader reader(path);
-  const Replayer replayer(reader, path, {});
-  FakeClock clock;
-  RecordingSink sink(clock);
-  const ReplayStats stats = replayer.Run(sink, clock);
-  ASSERT_EQ(sink.out.size(), 3000u);
-  for (std::size_t i = 1; i < sink.out.size(); ++i) {
-    ASSERT_LE(sink.out[i - 1].publish_ns, sink.out[i].publish_ns) << i;
+  const auto [stats, out] = ReplayFile(path);
+  ASSERT_EQ(out.size(), 3000u);
+  for (std::size_t i = 1; i < out.size(); ++i) {
+    ASSERT_LE(out[i - 1].publish_ns, out[i].publish_ns) << i;
   }
   EXPECT_EQ(stats.out_of_window, 0u);
   EXPECT_EQ(stats.messages, 3000u);
@@ -276,7 +281,7 @@ TEST(Run, PublishTimeOrderAcrossChannels) {
   EXPECT_EQ(stats.first_publish_ns, kT0);
   EXPECT_EQ(stats.last_publish_ns, kT0 + 1999 * kMs);
   // The origin time as recorded, for the chain latency.
-  for (const auto& p : sink.out) ASSERT_EQ(p.origin_ns, p.publish_ns - 3 * kMs);
+  for (const auto& p : out) ASSERT_EQ(p.origin_ns, p.publish_ns - 3 * kMs);
   // 2 s of the rig's two streams need far less than the bound.
   EXPECT_LT(stats.peak_buffered_bytes, 200000u);
   EXPECT_GT(stats.peak_buffered_bytes, 0u);
@@ -355,11 +360,7 @@ TEST(Run, OutOfWindowIsPublishedAndCounted) {
     if (i == 200) r.Write(c, Serialized(s, 301, kT0 + 5 * kMs), kT0 + 5 * kMs, kT0 + 2005 * kMs);
   }
   const std::string path = r.Close();
-  const mcap::Reader reader(path);
-  const Replayer replayer(reader, path, {});
-  FakeClock clock;
-  RecordingSink sink(clock);
-  const ReplayStats stats = replayer.Run(sink, clock);
+  const auto [stats, out] = ReplayFile(path);
   EXPECT_EQ(stats.out_of_window, 1u);
   EXPECT_EQ(stats.per_topic[0].published, 301u);
   EXPECT_EQ(stats.last_publish_ns, kT0 + 2990 * kMs);
@@ -373,12 +374,8 @@ TEST(Run, InvalidPayloadsAreCountedNotPublished) {
   r.Write(c, {0, 1, 0, 0, 9, 9}, kT0 + kMs, kT0 + kMs);  // CDR_LE, then garbage
   r.Write(c, Serialized(s, 2, kT0 + 2 * kMs), kT0 + 2 * kMs, kT0 + 2 * kMs);
   const std::string path = r.Close();
-  const mcap::Reader reader(path);
-  const Replayer replayer(reader, path, {});
-  FakeClock clock;
-  RecordingSink sink(clock);
-  const ReplayStats stats = replayer.Run(sink, clock);
-  EXPECT_EQ(sink.out.size(), 2u);
+  const auto [stats, out] = ReplayFile(path);
+  EXPECT_EQ(out.size(), 2u);
   EXPECT_EQ(stats.per_topic[0].published, 2u);
   EXPECT_EQ(stats.per_topic[0].invalid, 1u);
 }
