@@ -1,14 +1,16 @@
 // Cuts the replay fixture (tests/data/replay_grasp.mcap, made by tests/data/make-replay-fixture.sh)
 // out of a whole-rig recording of tentacle-record: the given topics, from BEFORE_S seconds before
 // the coiling servo's first move to AFTER_S seconds after the recorded contact, every message with
-// its payload, times and channel as recorded, and the source's metadata. It knows the header of
-// the motor state, the velocity command and the contact (what the fixture keeps), and refuses a
-// source with no contact or with a gap in a kept writer's sequence numbers (a sample the recorder
-// lost would change what detection makes of the replay). A test tool, not part of the rig.
+// its payload, times and channel as recorded, and the source's session and config metadata. It
+// knows the header of the motor state, the velocity command and the contact (what the fixture
+// keeps), and refuses a source with no contact or with a gap in a kept writer's sequence numbers (a
+// sample the recorder lost would change what detection makes of the replay). A test tool, not part
+// of the rig.
 //
 //   replay_fixture_cut IN OUT TOPICS BEFORE_S AFTER_S     (TOPICS: comma list)
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <set>
 #include <sstream>
@@ -93,7 +95,16 @@ int main(int argc, char** argv) {
       new_id[c.id] = writer.AddChannel(writer.AddSchema(s.name, s.encoding, s.data), c.topic,
                                        c.message_encoding, c.metadata);
     }
-    for (const auto& [name, values] : reader.metadata()) writer.AddMetadata(name, values);
+    // The session and its configs as recorded; the recorder's counts were of the whole run, so
+    // the cut's own description replaces them.
+    for (const auto& [name, values] : reader.metadata()) {
+      if (name != "recording") writer.AddMetadata(name, values);
+    }
+    writer.AddMetadata("replay_fixture", {{"source", std::filesystem::path(in).filename().string()},
+                                          {"source_library", reader.library()},
+                                          {"topics", argv[3]},
+                                          {"from_publish_time_ns", std::to_string(from)},
+                                          {"to_publish_time_ns", std::to_string(to)}});
     std::map<std::string, std::uint64_t> last_sequence;  // per writer and topic
     std::uint64_t gaps = 0, kept = 0;
     reader.ForEachMessage([&](const mcap::MessageView& m) {
