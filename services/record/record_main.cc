@@ -219,13 +219,9 @@ int main(int argc, char** argv) {
               "complete FILE, cut short by a killed recorder, into --output (default "
               "FILE.recovered.mcap), then exit",
               &o.recover);
-  // No real time, and nice 10: the recorder is never essential. At SCHED_FIFO 20 its readers'
-  // share of the rig's ~5 000 samples/s starved the simulated devices (ordinary processes) and
-  // the loop missed deadlines on the 2-vCPU reference VM; at nice 0 it still took the simulated
-  // band's time beside a busy process (no contact cue acknowledged). Now it takes what the rig
-  // leaves, and a sample it then loses is counted (docs/recording.md). Set before any thread
-  // exists, so every thread has it.
-  setpriority(PRIO_PROCESS, 0, 10);
+  // No real time: the recorder is never essential, and at SCHED_FIFO 20 its readers starved the
+  // simulated devices (ordinary processes). It runs at nice 0, as it costs ~5 % of a core in
+  // batches (docs/recording.md): at nice 10 beside two busy processes it lagged past its queue.
   if (auto code = app.Parse(argc, argv)) return *code;
   if (!o.recover.empty()) return Recover(o);
   if (const std::string problem = CheckOptions(o); !problem.empty()) {

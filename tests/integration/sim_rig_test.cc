@@ -188,10 +188,8 @@ void ExpectGrasp(const nlohmann::json& s) {
 }
 
 // The run's recording, as the summary names it: every topic with its schema, the counts the
-// recorder reports, what it lost exactly the gaps in the file, nothing dropped by its queue, and
-// the streams at their rates (docs/recording.md). Its losses are printed, not held to 0: on the
-// 2-vCPU reference VM the recorder, at nice 10 beside the real-time loop, loses up to a few per
-// cent of the rig's ~5 000 samples/s (docs/recording.md, "Its cost").
+// recorder reports, nothing lost (the gaps in the file, which must be its own count) and nothing
+// dropped by its queue, and the streams at their rates (docs/recording.md).
 void ExpectRecording(const nlohmann::json& s) {
   ASSERT_TRUE(s["recording"].is_string()) << "the summary names no recording";
   const std::string path = s["recording"];
@@ -202,6 +200,7 @@ void ExpectRecording(const nlohmann::json& s) {
     return facts.counts.count(key) ? std::stoull(facts.counts.at(key)) : ~0ull;
   };
   EXPECT_EQ(facts.sequence_gaps, count("lost")) << "the recorder's own count of what it lost";
+  EXPECT_EQ(count("lost"), 0u) << "samples the recorder missed at the rig's full rate";
   EXPECT_EQ(count("dropped"), 0u) << "its queue dropped samples";
   EXPECT_EQ(facts.session.count("scenario") ? facts.session.at("scenario") : "", "sim_rig_grasp");
   std::printf("recording: %llu messages, %llu lost before reception (%.2f %%), %s\n",
@@ -234,6 +233,7 @@ TEST(SimRig, GraspHoldsWithABusyProcessBeside) {
   nlohmann::json s = RunSteadyRig("sim_rig_grasp.txtpb", "74", "grasp_loaded", 1);
   ASSERT_FALSE(s.empty());
   ExpectGrasp(s);
+  ExpectRecording(s);  // the recorder keeps up on a busy machine too
 }
 
 TEST(SimRig, NoisyFreeCoilReportsNoContact) {
