@@ -25,7 +25,7 @@ if(TENTACLE_BUILD_TESTS)
       RESOURCE_LOCK npm)
 endif()
 tentacle_cc_test(NAME mcap_core_reader_test SRCS test/mcap_core_reader_test.cc
-  DEPS tentacle::mcap nlohmann_json::nlohmann_json LABELS unit)
+  DEPS tentacle::mcap tentacle::mcap_core_check nlohmann_json::nlohmann_json LABELS unit)
 if(TARGET mcap_core_reader_test)
   target_compile_definitions(mcap_core_reader_test PRIVATE
       TENTACLE_NPM_DIR="${TENTACLE_NPM_DIR}"

@@ -7,12 +7,18 @@ set(TENTACLE_RIG_EXECUTABLES tentacle-launch tentacle-sim-emg tentacle-sim-dynam
 # Reads a recording back and checks what every recording must hold (recording_check.h).
 add_library(tentacle_recording_check STATIC recording_check.cc)
 target_compile_options(tentacle_recording_check PRIVATE ${TENTACLE_WARNINGS})
-target_link_libraries(tentacle_recording_check PUBLIC tentacle::mcap tentacle::msgs GTest::gtest)
+target_link_libraries(tentacle_recording_check PUBLIC tentacle::mcap tentacle::msgs GTest::gtest
+  tentacle::mcap_core_check nlohmann_json::nlohmann_json)
+# ... and with Foxglove's @mcap/core: the tests that use it need the npm_install fixture.
+target_compile_definitions(tentacle_recording_check PRIVATE
+  TENTACLE_NPM_DIR="${TENTACLE_NPM_DIR}"
+  TENTACLE_MCAP_CHECK="${PROJECT_SOURCE_DIR}/libs/mcap/tools/mcap_core_check.cjs")
 
 tentacle_cc_test(NAME record_test SRCS record_test.cc
   DEPS tentacle::test_support tentacle_recording_check tentacle::textio LABELS multiprocess
   TIMEOUT 180)
 add_dependencies(record_test tentacle-record tentacle-demo-source)
+set_tests_properties(record_test PROPERTIES FIXTURES_REQUIRED npm_modules)
 
 tentacle_cc_test(NAME transport_multiprocess_test SRCS transport_multiprocess_test.cc
   DEPS tentacle::test_support LABELS multiprocess TIMEOUT 180)
@@ -30,6 +36,7 @@ tentacle_cc_test(NAME sim_rig_test SRCS sim_rig_test.cc
   DEPS tentacle::test_support tentacle_recording_check nlohmann_json::nlohmann_json
   LABELS multiprocess TIMEOUT 400 RESOURCE_LOCK rig RUN_SERIAL)
 add_dependencies(sim_rig_test ${TENTACLE_RIG_EXECUTABLES})
+set_tests_properties(sim_rig_test PROPERTIES FIXTURES_REQUIRED npm_modules)
 
 tentacle_cc_test(NAME actuation_safety_test SRCS actuation_safety_test.cc
   DEPS tentacle::test_support tentacle::transport nlohmann_json::nlohmann_json

@@ -9,6 +9,9 @@
 #include <set>
 #include <tuple>
 
+#include <nlohmann/json.hpp>
+
+#include "mcap_core_check.h"
 #include "tentacle/mcap/reader.h"
 #include "tentacle/msg/topic_catalog.h"
 #include "tentacle/transport/msg_traits.h"
@@ -47,6 +50,32 @@ std::vector<std::string> AllTopics() {
   for (const auto& entry : msg::kTopicCatalog) topics.emplace_back(entry.topic);
   return topics;
 }
+
+namespace {
+
+// The official reader, independent of ours: the file is valid (magic, CRCs, summary) and holds,
+// per channel, read by streaming and through the indexes, the messages our Reader counted.
+void ExpectMcapCoreAgrees(const std::string& path,
+                          const std::map<std::uint16_t, std::string>& topic_of,
+                          const std::map<std::uint16_t, std::uint64_t>& count) {
+  const auto check = RunMcapCoreCheck(TENTACLE_NPM_DIR, TENTACLE_MCAP_CHECK, path);
+  ASSERT_EQ(check.status, 0) << "@mcap/core refuses " << path << ": " << check.output;
+  const auto json = nlohmann::json::parse(check.output, nullptr, /*allow_exceptions=*/false);
+  ASSERT_TRUE(json.is_object()) << check.output;
+  std::uint64_t total = 0;
+  for (const auto& [id, topic] : topic_of) {
+    const auto it = count.find(id);
+    const std::uint64_t n = it == count.end() ? 0 : it->second;
+    total += n;
+    const auto& channel = json["channels"][std::to_string(id)];
+    EXPECT_EQ(channel["topic"], topic);
+    EXPECT_EQ(channel["stream_count"], n) << topic << ": @mcap/core streaming";
+    EXPECT_EQ(channel["indexed_count"], n) << topic << ": @mcap/core through the indexes";
+  }
+  EXPECT_EQ(json["statistics"]["message_count"], total) << "@mcap/core: the summary's count";
+}
+
+}  // namespace
 
 RecordingFacts ExpectGoodRecording(const std::string& path, const std::vector<std::string>& topics,
                                    bool closed) {
@@ -144,6 +173,7 @@ RecordingFacts ExpectGoodRecording(const std::string& path, const std::vector<st
           << topic << ": the file against the recorder's own count";
     }
   }
+  ExpectMcapCoreAgrees(path, topic_of, count);
   return facts;
 }
 

@@ -1,9 +1,9 @@
 // What every recording tentacle-record closed must hold, checked with gtest expectations after
-// reading it back with tentacle::mcap::Reader (shared by record_test and sim_rig_test): one
-// channel per recorded topic (`cdr`, its type named) with the catalog's schema (`omgidl`), the
-// summary's counts equal to the recorder's own ("recording" metadata), every payload read by
-// the generated PubSubType with publish_time = its header's source time, log times ascending
-// per channel, and no gap in any writer's sequence numbers.
+// reading it back with tentacle::mcap::Reader and with Foxglove's @mcap/core (shared by
+// record_test and sim_rig_test): one channel per recorded topic (`cdr`, its type named) with the
+// catalog's schema (`omgidl`), the summary's counts equal to the recorder's own ("recording"
+// metadata), every payload read by the generated PubSubType with publish_time = its header's source
+// time, log times ascending per channel, and no gap in any writer's sequence numbers.
 #pragma once
 
 #include <cstdint>

@@ -32,6 +32,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -222,11 +223,39 @@ void ExpectRecording(const nlohmann::json& s) {
   EXPECT_GT(facts.messages.at("tentacle/detection/contact"), 0u) << "the contact is recorded";
 }
 
+// The analysis path on the run's own recording: tentacle-export writes the CSVs and
+// deploy/plot-recording.py draws the session (docs/recording.md, "Export and analysis").
+void ExpectExportAndPlot(const nlohmann::json& s) {
+  ASSERT_TRUE(s["recording"].is_string());
+  const std::string dir = s["run_dir"].get<std::string>() + "/analysis";
+  const std::string png = dir + "/recording.png";
+  ChildProcess exporter(BinPath("tentacle-export"),
+                        {s["recording"].get<std::string>(), "--csv", dir}, {}, dir + ".export.log");
+  ASSERT_EQ(exporter.Wait(std::chrono::seconds(120)), 0)
+      << "tentacle-export: " << dir << ".export.log";
+  for (const char* csv : {"tentacle_emg_envelope.csv", "tentacle_control_activation.csv",
+                          "tentacle_actuation_motor_state.csv", "tentacle_detection_contact.csv",
+                          "tentacle_kinematics_state.csv"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + csv)) << csv;
+  }
+  ChildProcess plot("/usr/bin/python3",
+                    {std::string(TENTACLE_SOURCE_DIR) + "/deploy/plot-recording.py", dir, "-o", png,
+                     "--title", "sim_rig_grasp"},
+                    {}, dir + ".plot.log");
+  ASSERT_EQ(plot.Wait(std::chrono::seconds(120)), 0) << "plot-recording.py: " << dir << ".plot.log";
+  std::ifstream in(png, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GE(bytes.size(), 8u) << png;
+  EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_GT(bytes.size(), 60000u) << "four panels of 30 s of signals, not an empty figure";
+}
+
 TEST(SimRig, GraspOfThePapersCylinder) {
   nlohmann::json s = RunSteadyRig("sim_rig_grasp.txtpb", "64", "grasp");
   ASSERT_FALSE(s.empty());
   ExpectGrasp(s);
   ExpectRecording(s);
+  ExpectExportAndPlot(s);
 }
 
 TEST(SimRig, GraspHoldsWithABusyProcessBeside) {

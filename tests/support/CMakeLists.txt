@@ -26,3 +26,10 @@ add_library(tentacle_test_expect INTERFACE)
 add_library(tentacle::test_expect ALIAS tentacle_test_expect)
 target_include_directories(tentacle_test_expect INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tentacle_test_expect INTERFACE GTest::gtest)
+
+# Foxglove's @mcap/core as the independent reader of our files (mcap_core_check.h).
+add_library(tentacle_mcap_core_check STATIC mcap_core_check.cc)
+add_library(tentacle::mcap_core_check ALIAS tentacle_mcap_core_check)
+target_include_directories(tentacle_mcap_core_check PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(tentacle_mcap_core_check PRIVATE ${TENTACLE_WARNINGS})
+target_link_libraries(tentacle_mcap_core_check PUBLIC GTest::gtest)

@@ -6,48 +6,20 @@
 // the check is known to bite. The npm packages are installed into the build tree by the
 // npm_install fixture (deploy/npm-install.sh).
 #include <gtest/gtest.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "mcap_core_check.h"
 #include "sample_file.h"
 #include "tentacle/mcap/writer.h"
 
 namespace tentacle::mcap {
 namespace {
 
-struct Check {
-  int status = -1;
-  std::string output;
-};
-
-Check RunCheck(const std::string& path) {
-  const std::string modules = std::string(TENTACLE_NPM_DIR) + "/node_modules";
-  struct stat st {};
-  if (::stat((modules + "/@mcap/core").c_str(), &st) != 0) {
-    ADD_FAILURE() << "npm packages missing in " << modules << ": run `bash deploy/npm-install.sh "
-                  << TENTACLE_NPM_DIR << "` (the npm_install test does; it needs the npm registry)";
-    return {};
-  }
-  const std::string command =
-      "NODE_PATH='" + modules + "' node '" + TENTACLE_MCAP_CHECK + "' '" + path + "' 2>&1";
-  Check check;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) {
-    ADD_FAILURE() << "cannot run " << command;
-    return check;
-  }
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0;) {
-    check.output.append(buffer, n);
-  }
-  const int status = ::pclose(pipe);
-  check.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return check;
+tentacle::testing::McapCoreCheck RunCheck(const std::string& path) {
+  return tentacle::testing::RunMcapCoreCheck(TENTACLE_NPM_DIR, TENTACLE_MCAP_CHECK, path);
 }
 
 class McapCoreReads : public ::testing::TestWithParam<Compression> {};
@@ -62,7 +34,7 @@ TEST_P(McapCoreReads, CountsCrcsAndSummaryAgreeWithOurWriter) {
   const testing::SampleFile sample = testing::WriteSample(path, options, 5000);
   ASSERT_GT(sample.stats.chunks, 20u);
 
-  const Check check = RunCheck(path);
+  const auto check = RunCheck(path);
   ASSERT_EQ(check.status, 0) << check.output;
   const auto json = nlohmann::json::parse(check.output);
   EXPECT_EQ(json.at("library"), "tentacle 0.1.0");
@@ -100,7 +72,7 @@ INSTANTIATE_TEST_SUITE_P(NoneAndZstd, McapCoreReads,
 TEST(McapCoreReads, ForeignLayoutIsValid) {
   const std::string path = testing::TempPath("core_foreign.mcap");
   testing::WriteBytes(path, testing::ForeignFile(true));
-  const Check check = RunCheck(path);
+  const auto check = RunCheck(path);
   ASSERT_EQ(check.status, 0) << check.output;
   const auto json = nlohmann::json::parse(check.output);
   EXPECT_EQ(json.at("channels").at("7").at("stream_count"), 3);
@@ -120,7 +92,7 @@ TEST(McapCoreReads, CorruptedFileFailsTheCheck) {
   std::vector<std::uint8_t> bytes = testing::ReadBytes(path);
   bytes.at(bytes.size() / 3) ^= 0x40;
   testing::WriteBytes(path, bytes);
-  const Check check = RunCheck(path);
+  const auto check = RunCheck(path);
   EXPECT_EQ(check.status, 1) << check.output;
   EXPECT_NE(check.output.find("mcap_core_check: "), std::string::npos) << check.output;
   ::unlink(path.c_str());
