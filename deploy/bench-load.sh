@@ -13,6 +13,9 @@
 # rig) woke during a run: a stall of the whole machine, which no priority inside it can avoid
 # (docs/realtime.md, "The kernel's preemption model"); runs_with_misses gives it for each run
 # that missed a deadline, so a miss of the rig can be told from a stall of the machine.
+# "recorder" is the main job's tentacle-record (docs/recording.md): its CPU over each run (its
+# own getrusage at exit, "% of a core"), the samples it recorded per second and the most it lost
+# (gaps in the headers' sequence numbers) or dropped in any run.
 #   bash deploy/bench-load.sh [--runs N] [--hogs "0 1 2"] [--out DIR]
 # Defaults: 10 runs, K = 0 (idle, for comparison in the same run), 1 and 2. Needs a build.
 set -euo pipefail
@@ -65,7 +68,7 @@ for k in $hog_counts; do
     stop_hogs
   done
   python3 - "$k" "$runs" "$out" <<'EOF'
-import glob, json, math, sys
+import glob, json, math, re, sys
 k, runs, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
 
 def quantile(values, q):
@@ -84,7 +87,22 @@ def stopped_safely(motor_csv):
         return False
     return float(rows[-1][2]) == 0.0 and max(float(r[3]) for r in rows) <= 612.0
 
+RECORDED = re.compile(r"recorded (\d+) message\(s\) to .* \((\d+) lost before reception, (\d+) "
+                      r"dropped\); CPU ([0-9.]+) s in ([0-9.]+) s")
+
+def recorder_of(log):
+    # The recorder's closing line in the launch log: (messages, lost, dropped, cpu_s, wall_s).
+    try:
+        for line in open(log, errors="replace"):
+            m = RECORDED.search(line)
+            if m:
+                return tuple(float(g) for g in m.groups())
+    except OSError:
+        pass
+    return None
+
 detected = false_contacts = stopped = 0
+rec_cpu, rec_rate, rec_lost, rec_dropped, rec_missing = [], [], [], [], 0
 delays, bus_p50, bus_p99 = [], [], []
 misses, lost, stalls, with_misses = [], [], [], []
 for run in range(1, runs + 1):
@@ -94,6 +112,14 @@ for run in range(1, runs + 1):
         stalls.append(stall)
     except (OSError, ValueError, KeyError):
         pass
+    r = recorder_of(f"{out}/k{k}-run{run}.log")
+    if r is None:
+        rec_missing += 1
+    else:
+        rec_cpu.append(100.0 * r[3] / r[4])
+        rec_rate.append(r[0] / r[4])
+        rec_lost.append(int(r[1]))
+        rec_dropped.append(int(r[2]))
     try:
         s = json.load(open(f"{out}/k{k}-run{run}.json"))
     except (OSError, ValueError):
@@ -130,6 +156,14 @@ print(json.dumps({
     "motors_stopped": stopped,
     "machine_stall_ms": {"max": max(stalls) if stalls else None},
     "runs_with_misses": with_misses,
+    "recorder": {
+        "cpu_percent_of_a_core": {"p50": quantile(rec_cpu, 0.5),
+                                  "max": max(rec_cpu) if rec_cpu else None},
+        "samples_per_s": {"p50": quantile(rec_rate, 0.5)},
+        "lost": {"max": max(rec_lost) if rec_lost else None},
+        "dropped": {"max": max(rec_dropped) if rec_dropped else None},
+        "runs_without_recorder": rec_missing,
+    },
 }))
 EOF
 done

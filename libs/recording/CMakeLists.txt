@@ -9,3 +9,8 @@ tentacle_cc_test(NAME recorder_test SRCS test/recorder_test.cc DEPS tentacle::re
   LABELS unit)
 tentacle_cc_test(NAME delivery_batcher_test SRCS test/delivery_batcher_test.cc
   DEPS tentacle::recording LABELS unit)
+tentacle_cc_benchmark(NAME recorder_bench SRCS bench/recorder_bench.cc
+  DEPS tentacle::recording tentacle::msgs)
+if(TARGET recorder_bench)
+  target_include_directories(recorder_bench PRIVATE ${PROJECT_SOURCE_DIR}/libs/mcap/bench)
+endif()

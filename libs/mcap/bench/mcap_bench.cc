@@ -7,54 +7,22 @@
 // ForEachMessage over a file of 200 000 such samples. Counters: items_per_second = samples/s,
 // bytes_per_second = payload bytes/s.
 #include <benchmark/benchmark.h>
-#include <fastcdr/Cdr.h>
-#include <fastcdr/FastBuffer.h>
 #include <unistd.h>
 
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "emg.h"
+#include "emg_payload.h"
 #include "tentacle/mcap/reader.h"
 #include "tentacle/mcap/writer.h"
 
 namespace tentacle::mcap {
 namespace {
 
+using bench::Frames;
+
 constexpr int kChannels = 12;
-
-std::vector<std::uint8_t> SerializedEmgFrame(std::uint64_t sequence) {
-  tentacle::msg::EmgFrame frame;
-  frame.header().source_id("tentacle-sensing");
-  frame.header().sequence_number(sequence);
-  frame.header().source_time_ns(1'700'000'000'000'000'000ll + static_cast<long long>(sequence));
-  frame.header().origin_time_ns(frame.header().source_time_ns());
-  frame.board_sequence(static_cast<std::uint32_t>(sequence));
-  frame.sample_rate_hz(1000);
-  frame.channel_count(8);
-  frame.samples_per_channel(1);
-  for (std::size_t i = 0; i < frame.samples_raw().size(); ++i) {
-    frame.samples_raw()[i] =
-        static_cast<std::uint16_t>(i < 8 ? 2048 + (sequence * 37 + i) % 300 : 0);
-  }
-  frame.adc_bits(12);
-  std::vector<char> buffer(tentacle::msg::EmgFrame::getMaxCdrSerializedSize() + 4);
-  eprosima::fastcdr::FastBuffer fast(buffer.data(), buffer.size());
-  eprosima::fastcdr::Cdr cdr(fast, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN,
-                             eprosima::fastcdr::Cdr::DDS_CDR);
-  cdr.serialize_encapsulation();
-  frame.serialize(cdr);
-  return std::vector<std::uint8_t>(
-      buffer.begin(), buffer.begin() + static_cast<long>(cdr.getSerializedDataLength()));
-}
-
-// A few distinct frames, so zstd sees the variation of real samples.
-std::vector<std::vector<std::uint8_t>> Frames() {
-  std::vector<std::vector<std::uint8_t>> frames;
-  for (std::uint64_t s = 0; s < 64; ++s) frames.push_back(SerializedEmgFrame(s));
-  return frames;
-}
 
 std::string BenchPath(const char* name) {
   return "/tmp/tentacle_mcap_bench_" + std::to_string(::getpid()) + "_" + name + ".mcap";
