@@ -33,7 +33,7 @@ struct RecordOptions {
   std::string recover;
   int queue_mb = 64;
   int flush_ms = 1000;
-  int batch_ms = 10;
+  int batch_ms = 20;
 };
 
 // The catalog's topics, all or those of --topics; "" or the first unknown one in `problem`.

@@ -34,7 +34,7 @@ struct ReplayOptions {
   double start_s = 0.0;             ///< from the file's first message (publish time), s, >= 0
   double end_s = -1.0;              ///< likewise; < 0: to the end of the file; else > start_s
   /// How much earlier than the log times read a later message may still have been published, ns.
-  /// The recorder's log times trail the publish times by its batching delay (up to ~10 ms, more
+  /// The recorder's log times trail the publish times by its batching delay (up to ~20 ms, more
   /// when the machine is busy): 1 s leaves room for a stalled recorder.
   std::int64_t reorder_window_ns = 1'000'000'000;
   /// Payload bytes the reorder buffer holds at most (the rig's ~1.5 MB/s need ~1.5 MB for 1 s).
