@@ -9,6 +9,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
+# RelWithDebInfo with line tables only (-g1): backtraces, perf and gdb keep every function and
+# line; full debug info (-g) cost 10-25 % more compile time per file, and the whole suite must
+# build and run within 20 minutes on 2 cores. -DCMAKE_BUILD_TYPE=Debug gives gdb the variables.
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g1 -DNDEBUG")
 
 option(TENTACLE_SANITIZE_ADDRESS "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TENTACLE_SANITIZE_THREAD "Build with ThreadSanitizer" OFF)
