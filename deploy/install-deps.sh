@@ -14,6 +14,7 @@ packages=(
   libzstd-dev zlib1g-dev
   nodejs npm
   python3-pandas python3-matplotlib python3-numpy
+  libwebsocketpp-dev chromium
 )
 
 # Packages whose command may come from another package: NodeSource's nodejs ships npm itself and
