@@ -4,7 +4,6 @@
 // file. SIGINT/SIGTERM close the file; a write error (a full disk) stops the recording with an
 // error naming the path and exit 1, while the rest of the rig runs on: nothing waits for the
 // recorder. `--recover FILE` completes a file a killed recorder left behind.
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -74,33 +73,6 @@ mcap::Compression CompressionOf(const RecordOptions& o) {
   return o.compression == "none" ? mcap::Compression::kNone : mcap::Compression::kZstd;
 }
 
-// The recorder's reader QoS: the table's depth and liveliness, but best effort and volatile on
-// every topic, so that no publisher ever waits for the recorder. A reliable reader that falls
-// behind makes a reliable writer whose history is full of unacknowledged samples block in write
-// (up to its max_blocking_time): the rig's grasp lost its contact cue that way (haptics'
-// TactorState writer stalled behind the recorder). What a best-effort reader misses is counted
-// as lost all the same (the headers' sequence numbers); a transient-local topic's last sample
-// from before the recorder started is not recorded. No data sharing: through the shared-memory
-// port, what the recorder has not taken yet waits in its port's queue (8 192 messages, the
-// transport's), not in the writer's history, which the writer overwrites after 100 ms. No deadline:
-// the recorder takes its samples in batches, late by design; the loop's processes judge the
-// deadlines. Automatic liveliness with no lease (compatible with any writer's): a reader with a
-// lease asserts the writer's liveliness on every sample, and Fast DDS 2.9 then re-arms a timer and
-// wakes its event thread, once per sample (perf: half the recorder's context switches). The
-// recorder needs no liveliness: what it misses shows as gaps.
-transport::EndpointOptions ReaderOptions(const std::string& topic) {
-  transport::EndpointOptions options;
-  options.use_table = false;
-  options.qos = transport::QosFor(topic);
-  options.qos.reliability = transport::Reliability::kBestEffort;
-  options.qos.durability = transport::Durability::kVolatile;
-  options.qos.deadline_ms = 0;
-  options.qos.liveliness = transport::Liveliness::kAutomatic;
-  options.qos.lease_ms = 0;
-  options.data_sharing = false;
-  return options;
-}
-
 class RecordService {
  public:
   RecordService(tentacle::app::App& app, transport::Node& node,
@@ -116,7 +88,7 @@ class RecordService {
                                sample.data, sample.size, info.lost_before);
             if (batch_ms_ > 0) Batcher().AfterDelivery(start_ns);
           },
-          ReaderOptions(topics[i].topic)));
+          transport::ObserverReaderOptions(topics[i].topic)));
     }
     spdlog::info("recording {} topic(s) to {}", topics.size(), recorder_.path());
   }
@@ -144,10 +116,7 @@ class RecordService {
       dropped += c.dropped;
     }
     // The recorder's own cost on the rig (docs/benchmarks.md): CPU time over the run's length.
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    const double cpu_s = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-                         static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) / 1e6;
+    const double cpu_s = transport::ProcessCpuSeconds();
     const double wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
     spdlog::info(

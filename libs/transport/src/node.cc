@@ -255,4 +255,31 @@ std::unique_ptr<detail::ReaderCore> Node::MakeReaderCore(
                                    std::move(ops), std::move(on_data), options);
 }
 
+// An observer's reader QoS (the recorder's, the live view's): the table's depth, but best effort
+// and volatile on every topic, so that no publisher ever waits for an observer. A reliable reader
+// that falls behind makes a reliable writer whose history is full of unacknowledged samples block
+// in write (up to its max_blocking_time): the rig's grasp lost its contact cue that way (haptics'
+// TactorState writer stalled behind the recorder). What a best-effort reader misses is counted
+// as lost all the same (the headers' sequence numbers); a transient-local topic's last sample
+// from before the observer started is not delivered to it. No data sharing: through the
+// shared-memory port, what the observer has not taken yet waits in its port's queue (8 192
+// messages, the transport's), not in the writer's history, which the writer overwrites after
+// 100 ms. No deadline: observers take their samples late by design (the recorder in batches);
+// the loop's processes judge the deadlines. Automatic liveliness with no lease (compatible with
+// any writer's): a reader with a lease asserts the writer's liveliness on every sample, and Fast
+// DDS 2.9 then re-arms a timer and wakes its event thread, once per sample (perf: half the
+// recorder's context switches). An observer needs no liveliness: what it misses shows as gaps.
+EndpointOptions ObserverReaderOptions(std::string_view topic) {
+  EndpointOptions options;
+  options.use_table = false;
+  options.qos = QosFor(topic);
+  options.qos.reliability = Reliability::kBestEffort;
+  options.qos.durability = Durability::kVolatile;
+  options.qos.deadline_ms = 0;
+  options.qos.liveliness = Liveliness::kAutomatic;
+  options.qos.lease_ms = 0;
+  options.data_sharing = false;
+  return options;
+}
+
 }  // namespace tentacle::transport

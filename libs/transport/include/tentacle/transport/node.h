@@ -51,6 +51,11 @@ struct EndpointOptions {
   bool data_sharing = true;
 };
 
+/// Options of a reader that watches the rig without ever slowing it (the recorder, the live
+/// view): the table's depth, but best effort, volatile, no data sharing, automatic liveliness
+/// without a lease and no deadline, on any topic (node.cc says why each).
+EndpointOptions ObserverReaderOptions(std::string_view topic);
+
 /// A reader of serialized samples (raw.h); the same wrapper as a typed reader.
 using RawReader = Reader<SerializedSample>;
 
