@@ -2,7 +2,7 @@
 # Whole-rig tests take RESOURCE_LOCK rig: never two at a time, whatever else runs beside them.
 set(TENTACLE_RIG_EXECUTABLES tentacle-launch tentacle-sim-emg tentacle-sim-dynamixel
   tentacle-sim-band tentacle-sensing tentacle-control tentacle-actuation tentacle-detection
-  tentacle-haptics tentacle-monitor tentacle-session tentacle-record)
+  tentacle-haptics tentacle-monitor tentacle-session tentacle-record tentacle-web)
 
 # Reads a recording back and checks what every recording must hold (recording_check.h).
 add_library(tentacle_recording_check STATIC recording_check.cc)
@@ -49,7 +49,7 @@ tentacle_cc_test(NAME manifests_test SRCS manifests_test.cc DEPS tentacle::test_
 add_dependencies(manifests_test tentacle-launch tentacle-session tentacle-sensing
   tentacle-control tentacle-actuation tentacle-detection tentacle-haptics tentacle-monitor
   tentacle-sim-emg tentacle-sim-dynamixel tentacle-sim-band tentacle-demo-source
-  tentacle-demo-relay tentacle-record)
+  tentacle-demo-relay tentacle-record tentacle-web)
 
 # Three hosts in three network namespaces (needs root; skipped with the reason otherwise).
 tentacle_cc_test(NAME three_host_netns_test SRCS three_host_netns_test.cc
@@ -88,3 +88,15 @@ tentacle_cc_test(NAME replay_test SRCS replay_test.cc
   DEPS tentacle::test_support tentacle::transport tentacle::mcap nlohmann_json::nlohmann_json
   LABELS multiprocess TIMEOUT 120 RESOURCE_LOCK rig)
 add_dependencies(replay_test tentacle-replay tentacle-detection tentacle-monitor)
+
+# tentacle-web beside two stand-in streams, read by Foxglove's own WebSocket client under node
+# (foxglove_ws_check.cjs): every topic advertised, two received at their rates, and decoded.
+tentacle_cc_test(NAME foxglove_ws_test SRCS foxglove_ws_test.cc
+  DEPS tentacle::test_support tentacle::topic_catalog tentacle::textio
+  nlohmann_json::nlohmann_json LABELS multiprocess TIMEOUT 120)
+if(TARGET foxglove_ws_test)
+  add_dependencies(foxglove_ws_test tentacle-web tentacle-demo-source tentacle-demo-envelope)
+  target_compile_definitions(foxglove_ws_test PRIVATE TENTACLE_NPM_DIR="${TENTACLE_NPM_DIR}"
+      TENTACLE_FOXGLOVE_CHECK="${CMAKE_CURRENT_SOURCE_DIR}/foxglove_ws_check.cjs")
+  set_tests_properties(foxglove_ws_test PROPERTIES FIXTURES_REQUIRED npm_modules)
+endif()

@@ -19,11 +19,11 @@ std::vector<std::string> List(const std::string& manifest, const std::string& ho
 
 TEST(Manifests, SimRigListsEveryService) {
   auto lines = List("sim-rig/manifest.txtpb", "");
-  EXPECT_EQ(lines.size(), 11u);
+  EXPECT_EQ(lines.size(), 12u);
   std::string all;
   for (const auto& l : lines) all += l + "\n";
   for (const char* name : {"sim-emg:", "sim-dxl:", "sim-band:", "record:", "sensing:", "control:",
-                           "actuation:", "detection:", "haptics:", "monitor:", "session:"}) {
+                           "actuation:", "detection:", "haptics:", "web:", "monitor:", "session:"}) {
     EXPECT_NE(all.find(name), std::string::npos) << name;
   }
   EXPECT_EQ(all.find("${"), std::string::npos) << "unexpanded variable:\n" << all;

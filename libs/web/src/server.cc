@@ -207,10 +207,9 @@ class FoxgloveServer::Impl {
   void OnClose(connection_hdl hdl) {
     const auto it = clients_.find(hdl);
     if (it == clients_.end()) return;  // a failed handshake or plain HTTP
-    for (const auto& [channel, subscription] : it->second.subscription_of) {
-      subscribers_[channel - 1].fetch_sub(1, std::memory_order_relaxed);
-    }
+    const auto subscriptions = std::move(it->second.subscription_of);
     clients_.erase(it);
+    for (const auto& entry : subscriptions) Unwatch(entry.first);
     client_count_.store(clients_.size());
   }
 
@@ -265,7 +264,9 @@ class FoxgloveServer::Impl {
       } else {
         client.channel_of[s.id] = s.channel_id;
         client.subscription_of[s.channel_id] = s.id;
-        subscribers_[s.channel_id - 1].fetch_add(1, std::memory_order_relaxed);
+        if (subscribers_[s.channel_id - 1].fetch_add(1) == 0 && options_.on_demand) {
+          options_.on_demand(s.channel_id, true);
+        }
       }
       if (client.closing) return;
     }
@@ -279,9 +280,16 @@ class FoxgloveServer::Impl {
         if (client.closing) return;
         continue;
       }
-      subscribers_[it->second - 1].fetch_sub(1, std::memory_order_relaxed);
-      client.subscription_of.erase(it->second);
+      const std::uint32_t channel = it->second;
+      client.subscription_of.erase(channel);
       client.channel_of.erase(it);
+      Unwatch(channel);
+    }
+  }
+
+  void Unwatch(std::uint32_t channel) {
+    if (subscribers_[channel - 1].fetch_sub(1) == 1 && options_.on_demand) {
+      options_.on_demand(channel, false);
     }
   }
 

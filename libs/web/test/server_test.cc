@@ -266,7 +266,14 @@ int CloseCodeIn(const std::string& bytes) {
 }
 
 TEST(FoxgloveServer, AdvertisesToEarlyAndLateClientsAndDeliversToSubscribers) {
-  FoxgloveServer server(Options());
+  std::mutex demand_mutex;
+  std::vector<std::pair<std::uint32_t, bool>> demand;  // on_demand's calls
+  ServerOptions options = Options();
+  options.on_demand = [&](std::uint32_t channel, bool watched) {
+    std::lock_guard<std::mutex> lock(demand_mutex);
+    demand.emplace_back(channel, watched);
+  };
+  FoxgloveServer server(options);
   const auto emg = server.AddChannel("tentacle/emg/raw", "cdr", "tentacle::msg::EmgFrame",
                                      "module tentacle {};", "omgidl");
   TestClient client(server.port());
@@ -306,6 +313,23 @@ TEST(FoxgloveServer, AdvertisesToEarlyAndLateClientsAndDeliversToSubscribers) {
   EXPECT_FALSE(server.Publish(emg, 10, payload, 4));
   EXPECT_EQ(server.counts().messages_sent, 2u);
   EXPECT_EQ(server.client_count(), 1u);
+  {
+    std::lock_guard<std::mutex> lock(demand_mutex);
+    EXPECT_EQ(demand, (std::vector<std::pair<std::uint32_t, bool>>{
+                          {emg, true}, {dashboard, true}, {emg, false}}));
+  }
+  // A second client on a watched channel asks for nothing more; the last one leaving does.
+  {
+    TestClient other(server.port());
+    other.SendText(Subscribe(1, dashboard));
+    ASSERT_TRUE(Eventually([&] { return server.client_count() == 2; }, 5s));
+    std::this_thread::sleep_for(100ms);
+  }
+  client.SendText(R"({"op":"unsubscribe","subscriptionIds":[8]})");
+  ASSERT_TRUE(Eventually([&] { return !server.HasSubscribers(dashboard); }, 5s));
+  std::lock_guard<std::mutex> lock(demand_mutex);
+  EXPECT_EQ(demand.back(), std::make_pair(dashboard, false));
+  EXPECT_EQ(demand.size(), 4u);
 }
 
 TEST(FoxgloveServer, BadRequestsGetAnErrorStatusAndTheConnectionGoesOn) {

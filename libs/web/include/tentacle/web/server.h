@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -34,6 +35,10 @@ struct ServerOptions {
   std::size_t pending_budget_bytes = 16u << 20;
   /// Bad text messages (each answered with an error status) after which a client is closed.
   int max_client_errors = 16;
+  /// Called on the server's thread when a channel gets its first subscriber (true) and when it
+  /// loses its last (false), so that a source may run only while someone watches. Must not
+  /// block for long (it holds up every client).
+  std::function<void(std::uint32_t channel_id, bool watched)> on_demand;
 };
 
 /// Figures of the server since it started (thread-safe reads).

@@ -1,0 +1,152 @@
+// tentacle-web: the live view of a domain in a browser, off the real-time path (docs/web.md). One
+// port serves the dashboard's files (--assets) over HTTP and the Foxglove WebSocket protocol
+// (libs/web), which advertises every Tentacle topic of the catalog generated from idl/ as a `cdr`
+// channel with its omgidl schema, so Foxglove and Lichtblick decode the live samples with nothing
+// of ours installed. While a client watches a topic, one observer reader of it (the recorder's
+// QoS: nothing in the rig ever waits for it) hands each sample's payload, as received, to the
+// server, which sends it to the clients subscribed to that topic; an unwatched topic has no
+// reader at all.
+#include <unistd.h>
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <spdlog/spdlog.h>
+
+#include "tentacle/app/service.h"
+#include "tentacle/msg/topic_catalog.h"
+#include "tentacle/transport/clock.h"
+#include "tentacle/web/server.h"
+
+namespace {
+
+namespace transport = tentacle::transport;
+namespace web = tentacle::web;
+
+struct WebOptions {
+  std::string bind = "127.0.0.1";
+  int port = 8765;
+  std::string assets;
+};
+
+// The build's (or the installation's) share folder beside bin/: <bin>/../share/tentacle-web.
+std::string DefaultAssets() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return "";
+  return (exe.parent_path().parent_path() / "share" / "tentacle-web").lexically_normal().string();
+}
+
+std::string CheckOptions(const WebOptions& o) {
+  if (o.port < 0 || o.port > 65535) return "--port: 0..65535 (0: any free port)";
+  std::error_code ec;
+  if (!o.assets.empty() && !std::filesystem::is_directory(o.assets, ec)) {
+    return "--assets: '" + o.assets + "' is not a folder";
+  }
+  return "";
+}
+
+class WebService {
+ public:
+  WebService(tentacle::app::App& app, transport::Node& node, const WebOptions& o)
+      : app_(app), node_(node), server_(ServerOptionsOf(o, this)) {
+    // Held while the channels are added: a client's subscribe that comes in between waits here.
+    std::lock_guard<std::mutex> lock(readers_mutex_);
+    for (const auto& entry : tentacle::msg::kTopicCatalog) {
+      const std::uint32_t channel =
+          server_.AddChannel(entry.topic, "cdr", entry.type_name, entry.idl, "omgidl");
+      topics_[channel] = entry.topic;
+    }
+    const std::string host = o.bind == "0.0.0.0" ? "127.0.0.1" : o.bind;
+    const std::string where = host + ":" + std::to_string(server_.port());
+    spdlog::info("tentacle-web: http://{}/ (Foxglove: ws://{}) serving {} topic(s){}", where, where,
+                 topics_.size(), o.assets.empty() ? "" : ", files from " + o.assets);
+  }
+
+  void Run() {
+    while (!app_.WaitFor(std::chrono::milliseconds(200))) {
+    }
+    {
+      std::lock_guard<std::mutex> lock(readers_mutex_);
+      stopping_ = true;
+      readers_.clear();  // no Publish after this
+    }
+    const auto c = server_.counts();
+    const double cpu_s = transport::ProcessCpuSeconds();
+    const double wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+    spdlog::info(
+        "tentacle-web: {} client(s) served ({} refused, {} closed for not reading, {} for bad "
+        "input), {} message(s) sent, {} dropped, {} HTTP request(s); CPU {:.2f} s in {:.1f} s "
+        "({:.1f} % of a core)",
+        c.clients_connected, c.clients_refused, c.clients_closed_slow, c.clients_closed_bad_input,
+        c.messages_sent, c.samples_dropped, c.http_requests, cpu_s, wall_s, 100.0 * cpu_s / wall_s);
+  }
+
+ private:
+  static web::ServerOptions ServerOptionsOf(const WebOptions& o, WebService* service) {
+    web::ServerOptions options;
+    options.bind_address = o.bind;
+    options.port = static_cast<std::uint16_t>(o.port);
+    options.assets_dir = o.assets;
+    options.on_demand = [service](std::uint32_t channel, bool watched) {
+      service->OnDemand(channel, watched);
+    };
+    return options;
+  }
+
+  // A topic's reader exists only while a client watches it: unwatched, the rig's samples never
+  // reach this process (no delivery, no wake-up), so an idle live view costs nearly nothing.
+  // On the server's thread; creating a reader takes a few ms there.
+  void OnDemand(std::uint32_t channel, bool watched) {
+    std::lock_guard<std::mutex> lock(readers_mutex_);
+    const auto topic = topics_.find(channel);
+    if (stopping_ || topic == topics_.end()) return;  // not a DDS channel of ours
+    if (!watched) {
+      readers_.erase(channel);
+      return;
+    }
+    readers_[channel] = node_.CreateRawReader(
+        topic->second,
+        [this, channel](const transport::SerializedSample& sample, const transport::ReceiveInfo&) {
+          server_.Publish(channel, static_cast<std::uint64_t>(transport::RealtimeNs()), sample.data,
+                          sample.size);
+        },
+        transport::ObserverReaderOptions(topic->second));
+  }
+
+  tentacle::app::App& app_;
+  transport::Node& node_;
+  const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  std::mutex readers_mutex_;
+  std::map<std::uint32_t, std::string_view> topics_;  // channel id -> catalog topic
+  std::map<std::uint32_t, std::unique_ptr<transport::RawReader>> readers_;  // watched channels
+  bool stopping_ = false;
+  // Last: its thread (on_demand) uses the members above; Run() empties readers_ before it goes.
+  web::FoxgloveServer server_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  tentacle::app::App app("tentacle-web",
+                         "Serves the live rig to a browser: the dashboard and the Foxglove "
+                         "WebSocket protocol on one port.");
+  WebOptions o;
+  o.assets = DefaultAssets();
+  auto& f = app.flags();
+  f.AddString("bind", "address to listen on (0.0.0.0: every interface; default loopback only)",
+              &o.bind);
+  f.AddInt("port", "TCP port of HTTP and WebSocket (0: any free port, printed)", &o.port);
+  f.AddString("assets",
+              "folder of the files served over HTTP (default: <bin>/../share/tentacle-web)",
+              &o.assets);
+  // No real time: a browser's view is never part of the loop, and its threads (Asio's, the DDS
+  // readers') must not take a core from the loop's processes.
+  return tentacle::app::RunServiceWithoutConfig<WebService>(
+      app, argc, argv, [&] { return CheckOptions(o); }, o);
+}
