@@ -1,4 +1,5 @@
-tentacle_cc_binary(NAME tentacle-web SRCS web_main.cc DEPS tentacle::app tentacle::web tentacle::topic_catalog)
+tentacle_cc_binary(NAME tentacle-web SRCS web_main.cc DEPS tentacle::app tentacle::web tentacle::topic_catalog
+  tentacle::recording)
 
 # The files served by default (<bin>/../share/tentacle-web), in the build tree as installed.
 # Until the dashboard's files are bundled there, a placeholder page.

@@ -19,6 +19,7 @@
 
 #include "tentacle/app/service.h"
 #include "tentacle/msg/topic_catalog.h"
+#include "tentacle/recording/delivery_batcher.h"
 #include "tentacle/transport/clock.h"
 #include "tentacle/web/server.h"
 
@@ -113,10 +114,19 @@ class WebService {
     readers_[channel] = node_.CreateRawReader(
         topic->second,
         [this, channel](const transport::SerializedSample& sample, const transport::ReceiveInfo&) {
+          const std::int64_t start_ns = transport::MonotonicNs();
           server_.Publish(channel, static_cast<std::uint64_t>(transport::RealtimeNs()), sample.data,
                           sample.size);
+          Batcher().AfterDelivery(start_ns);
         },
         transport::ObserverReaderOptions(topic->second));
+  }
+
+  // The recorder's batching of the receive threads' wake-ups (libs/recording): one per 20 ms
+  // instead of one per sample, for at most 20 ms of delay on a screen. One per receiving thread.
+  static tentacle::recording::DeliveryBatcher& Batcher() {
+    thread_local tentacle::recording::DeliveryBatcher batcher{std::chrono::milliseconds(20)};
+    return batcher;
   }
 
   tentacle::app::App& app_;

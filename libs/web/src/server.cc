@@ -1,7 +1,8 @@
 // FoxgloveServer (server.h) on websocketpp's Asio transport (standalone Asio, ASIO_STANDALONE).
 // Every websocketpp call but the thread-safe stop() happens on the loop thread: handlers run
 // there, and Publish/AddChannel post their work to it. The only state shared with other threads
-// is the channel table (a mutex), the per-channel subscriber counts and the counters (atomics).
+// is the channel table and the queue of published samples (mutexes), the per-channel subscriber
+// counts and the counters (atomics).
 #include "tentacle/web/server.h"
 
 #include <array>
@@ -127,11 +128,15 @@ class FoxgloveServer::Impl {
       samples_dropped_.fetch_add(1, std::memory_order_relaxed);
       return false;
     }
-    auto payload = std::make_shared<std::vector<std::uint8_t>>(data, data + size);
-    asio::post(server_.get_io_service(), [this, channel_id, receive_time_ns, payload] {
-      pending_bytes_.fetch_sub(payload->size());
-      Deliver(channel_id, receive_time_ns, *payload);
-    });
+    bool first = false;
+    {
+      std::lock_guard<std::mutex> lock(pending_mutex_);
+      first = pending_.empty();
+      pending_.push_back({channel_id, receive_time_ns, {data, data + size}});
+    }
+    // One wake-up of the loop per batch: the samples a DDS thread delivers in a burst (the
+    // receive threads' batching) go out together.
+    if (first) asio::post(server_.get_io_service(), [this] { Flush(); });
     return true;
   }
 
@@ -303,6 +308,18 @@ class FoxgloveServer::Impl {
     }
   }
 
+  void Flush() {
+    {
+      std::lock_guard<std::mutex> lock(pending_mutex_);
+      batch_.swap(pending_);
+    }
+    for (const auto& sample : batch_) {
+      pending_bytes_.fetch_sub(sample.payload.size());
+      Deliver(sample.channel_id, sample.receive_time_ns, sample.payload);
+    }
+    batch_.clear();  // keeps its capacity for the next swap
+  }
+
   void Deliver(std::uint32_t channel_id, std::uint64_t receive_time_ns,
                const std::vector<std::uint8_t>& payload) {
     const std::size_t frame_size = kMessageDataHeaderBytes + payload.size();
@@ -378,6 +395,14 @@ class FoxgloveServer::Impl {
 
   Clients clients_;    // loop thread only
   std::string frame_;  // loop thread only: reused for every frame
+  struct Sample {
+    std::uint32_t channel_id;
+    std::uint64_t receive_time_ns;
+    std::vector<std::uint8_t> payload;
+  };
+  std::mutex pending_mutex_;
+  std::vector<Sample> pending_;  // published, not taken by the loop yet
+  std::vector<Sample> batch_;    // loop thread only: the batch being sent
   std::atomic<std::size_t> pending_bytes_{0};
   std::atomic<bool> stopping_{false};
 
