@@ -22,8 +22,9 @@ TEST(Manifests, SimRigListsEveryService) {
   EXPECT_EQ(lines.size(), 12u);
   std::string all;
   for (const auto& l : lines) all += l + "\n";
-  for (const char* name : {"sim-emg:", "sim-dxl:", "sim-band:", "record:", "sensing:", "control:",
-                           "actuation:", "detection:", "haptics:", "web:", "monitor:", "session:"}) {
+  for (const char* name :
+       {"sim-emg:", "sim-dxl:", "sim-band:", "record:", "sensing:", "control:", "actuation:",
+        "detection:", "haptics:", "web:", "monitor:", "session:"}) {
     EXPECT_NE(all.find(name), std::string::npos) << name;
   }
   EXPECT_EQ(all.find("${"), std::string::npos) << "unexpanded variable:\n" << all;
