@@ -32,6 +32,11 @@ using nlohmann::json;
 using namespace std::chrono_literals;
 using WsClient = websocketpp::client<websocketpp::config::asio_client>;
 
+// websocketpp 0.8.2's _htonll finds the byte order once, in a function-local static written
+// unguarded: with the clients and the server in one process (only here: tentacle-web calls
+// websocketpp on its loop thread alone) two threads would race to write it. Found before any.
+[[maybe_unused]] const std::uint64_t kByteOrderFound = websocketpp::lib::net::_htonll(1);
+
 // Polls `done` every 5 ms until it holds or `timeout` passes (for server-side state).
 template <typename Predicate>
 bool Eventually(Predicate done, std::chrono::milliseconds timeout = std::chrono::seconds(5)) {
@@ -411,13 +416,15 @@ TEST(FoxgloveServer, AClientThatStopsReadingIsClosedAndTheOtherGoesOn) {
   RawSocket slow(server.port(), /*receive_buffer=*/4096);
   slow.Upgrade();
   slow.Write(ClientFrame(0x1, Subscribe(5, channel), Subscribe(5, channel).size()));
-  // Never reads again. 64 KiB every 2 ms: ~32 MB/s, which the good client keeps up with.
-  const std::vector<std::uint8_t> payload(64 * 1024, 0x5A);
-  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  // Never reads again. 16 KiB every 5 ms (3.2 MB/s): a small load the good client takes in its
+  // stride even under a sanitizer, while the slow one's queue fills past its budget once the
+  // kernel's socket buffers are full (a few MB).
+  const std::vector<std::uint8_t> payload(16 * 1024, 0x5A);
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
   std::size_t published = 0;
   while (server.counts().clients_closed_slow == 0 && std::chrono::steady_clock::now() < deadline) {
     if (server.Publish(channel, published, payload.data(), payload.size())) ++published;
-    std::this_thread::sleep_for(2ms);
+    std::this_thread::sleep_for(5ms);
   }
   ASSERT_EQ(server.counts().clients_closed_slow, 1u) << "published " << published;
   // The good client has every message published so far and is still served.
