@@ -180,9 +180,13 @@ void ExpectCueSince(Rig& rig, std::int64_t from_ns, const std::vector<int>& zone
     ExpectCommand(commands[k], {1, 2, 3}, pulse ? 255 : 0,
                   what + ", cue frame " + std::to_string(k));
     if (k > 0) {
+      // On the cue's schedule (a frame every 0.1 s from the first), within what the band loop's
+      // 50 Hz tick and a busy machine's scheduling delay allow; not judged by the gap to the
+      // frame before, which one late frame shortens (83 ms in a fresh-clone CI beside a build).
+      const double offset_s = commands[k].front().t_s - commands[0].front().t_s;
+      EXPECT_NEAR(offset_s, 0.1 * k, 0.04) << what << ", cue frame " << k;
       const double step_s = commands[k].front().t_s - commands[k - 1].front().t_s;
-      EXPECT_GT(step_s, 0.09) << what << ", cue frame " << k;
-      EXPECT_LT(step_s, 0.2) << what << ", cue frame " << k;
+      EXPECT_GT(step_s, 0.05) << what << ", cue frame " << k << ": pulses run together";
     }
   }
   ExpectCommand(commands[6], zone_tactors, 153, what + ", the zones again");
