@@ -54,6 +54,10 @@ if(TENTACLE_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
 
+# npm packages, installed into the build tree by deploy/npm-install.sh: uPlot for the dashboard
+# (bundled at build time, services/web) and the tests' readers and browser driver.
+set(TENTACLE_NPM_DIR ${CMAKE_BINARY_DIR}/npm CACHE INTERNAL "npm packages of the build and tests")
+
 add_subdirectory(idl)
 add_subdirectory(libs)
 add_subdirectory(services)

@@ -18,7 +18,6 @@ tentacle_cc_test(NAME mcap_no_alloc_test SRCS test/mcap_no_alloc_test.cc
 # The independent reader: Foxglove's @mcap/core under Node reads what our Writer made. The npm
 # packages go into the build tree (deploy/npm-install.sh), installed by the fixture test.
 if(TENTACLE_BUILD_TESTS)
-  set(TENTACLE_NPM_DIR ${CMAKE_BINARY_DIR}/npm CACHE INTERNAL "npm packages of the tests")
   add_test(NAME npm_install
     COMMAND bash ${PROJECT_SOURCE_DIR}/deploy/npm-install.sh ${TENTACLE_NPM_DIR})
   set_tests_properties(npm_install PROPERTIES FIXTURES_SETUP npm_modules LABELS unit TIMEOUT 300

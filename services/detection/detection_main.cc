@@ -13,6 +13,7 @@
 #include "tentacle/config/text_config.h"
 #include "tentacle/detection/contact_detector.h"
 #include "tentacle/detection/contact_detector_settings.h"
+#include "tentacle/detection/motor_feed.h"
 #include "tentacle/translate/contact.h"
 #include "tentacle/translate/motor_state.h"
 #include "tentacle/transport/clock.h"
@@ -51,16 +52,12 @@ class DetectionService {
     auto it = watched_.find(m.motor_id);
     if (it == watched_.end() || m.bus_time_ns == 0) return;
     detection::ContactDetector& detector = it->second;
-    const double t_s = static_cast<double>(m.bus_time_ns - start_ns_) / 1e9;
     const auto before = detector.phase();
     const auto gaps_before = detector.gaps();
-    // The goal velocity, not the present one: a stalled tentacle slows down just as the contact
-    // is being confirmed, which must not end the motion.
-    // The coiling servo's goal is positive while coiling (the actuation sign convention).
-    const double goal = m.goal_velocity_rad_s;
-    // The present velocity models the current the motion itself needs (motion compensation).
-    auto hit =
-        detector.Update(t_s, m.current_ma, coil_only_ && goal < 0 ? 0.0 : goal, m.velocity_rad_s);
+    // The goal velocity (positive while coiling, the actuation sign convention) decides what a
+    // motion is; the present one models the current the motion itself needs (motor_feed.h).
+    auto hit = detection::FeedMotorState(detector, start_ns_, m.bus_time_ns, m.current_ma,
+                                         m.goal_velocity_rad_s, m.velocity_rad_s, coil_only_);
     if (detector.gaps() != gaps_before) {
       spdlog::debug("servo {}: no motor state for more than {} s; detector restarted", m.motor_id,
                     detector_config_.max_gap_s);

@@ -129,8 +129,7 @@ class RecordService {
  private:
   // One batcher per receiving thread (the shared-memory port's, and UDP's for other hosts).
   recording::DeliveryBatcher& Batcher() const {
-    thread_local recording::DeliveryBatcher batcher{std::chrono::milliseconds(batch_ms_)};
-    return batcher;
+    return recording::DeliveryBatcher::ForThisThread(std::chrono::milliseconds(batch_ms_));
   }
 
   tentacle::app::App& app_;

@@ -27,6 +27,7 @@
 #include "band_device.h"
 #include "tactor_log.h"
 #include "tentacle/app/cli.h"
+#include "tentacle/app/realtime.h"
 #include "tentacle/band/protocol.h"
 #include "tentacle/serial/pty.h"
 #include "tentacle/serial/serial_port.h"
@@ -79,6 +80,7 @@ int main(int argc, char** argv) {
   std::string log_path;
   int heartbeat_timeout_ms = tentacle::band::kDefaultHeartbeatTimeoutMs;
   int tactors = 3;
+  int rt_priority = 80;  // a hardware stand-in: above every service (docs/realtime.md)
   tentacle::app::Cli cli(kProgram,
                          "A tactor band on a pty: answers the band protocol (docs/tactor-band.md) "
                          "and logs every tactor's on and off times as CSV.");
@@ -92,7 +94,14 @@ int main(int argc, char** argv) {
                "all tactors off after this long without a valid command, ms (1..60000)",
                &heartbeat_timeout_ms);
   flags.AddInt("tactors", "tactors of the band, 1..8", &tactors);
+  // The band's microcontroller answers within a millisecond whatever else the host does: under
+  // load the simulated one keeps that timing only when it is scheduled first.
+  tentacle::app::AddRealtimeFlag(flags, &rt_priority);
   if (auto code = cli.Parse(argc, argv)) return *code;
+  if (const std::string problem = tentacle::app::CheckRealtimePriority(rt_priority);
+      !problem.empty()) {
+    return Fail(kExitUsage, problem);
+  }
   if (tactors < 1 || tactors > static_cast<int>(tentacle::band::kMaxTactors)) {
     return Fail(kExitUsage, "--tactors: " + std::to_string(tactors) + " is not in 1..8");
   }
@@ -137,6 +146,7 @@ int main(int argc, char** argv) {
              {"start_realtime_s", tentacle::sim_band::RealtimeSeconds()}});
   spdlog::info("band of {} tactors on {} -> {}, heartbeat timeout {} ms", tactors, link,
                pty->slave_path(), heartbeat_timeout_ms);
+  tentacle::app::EnterRealtime(rt_priority, "band firmware");
 
   int stop_signal = 0;
   int exit_code = 0;

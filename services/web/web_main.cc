@@ -5,7 +5,9 @@
 // of ours installed. While a client watches a topic, one observer reader of it (the recorder's
 // QoS: nothing in the rig ever waits for it) hands each sample's payload, as received, to the
 // server, which sends it to the clients subscribed to that topic; an unwatched topic has no
-// reader at all.
+// reader at all. The dashboard (the page at /) is one more channel, `tentacle/web/dashboard`,
+// of JSON frames at 25 Hz made by libs/dashboard from the drawn topics (dashboard_feed.h);
+// with --recording FILE it plays that recording instead of the live domain.
 #include <unistd.h>
 
 #include <filesystem>
@@ -17,22 +19,47 @@
 
 #include <spdlog/spdlog.h>
 
+#include "dashboard_feed.h"
 #include "tentacle/app/service.h"
+#include "tentacle/config/detection_service.pb.h"
+#include "tentacle/config/text_config.h"
+#include "tentacle/detection/contact_detector_settings.h"
 #include "tentacle/msg/topic_catalog.h"
 #include "tentacle/recording/delivery_batcher.h"
 #include "tentacle/transport/clock.h"
+#include "tentacle/transport/node.h"
 #include "tentacle/web/server.h"
 
 namespace {
 
 namespace transport = tentacle::transport;
 namespace web = tentacle::web;
+namespace web_service = tentacle::web_service;
 
 struct WebOptions {
   std::string bind = "127.0.0.1";
   int port = 8765;
   std::string assets;
+  std::string recording;         // --recording: play this MCAP file instead of the live domain
+  std::string detection_config;  // --detection-config: the rig's tentacle-detection file
 };
+
+// The mirrored detector of the dashboard: tentacle-detection's, from its config file (its
+// defaults without one).
+tentacle::dashboard::ModelOptions ModelOptionsOf(const WebOptions& o) {
+  tentacle::dashboard::ModelOptions options;
+  // 20 ms buckets: 100 points/s per signal, 2 per pixel of a 10 s plot 500 px wide, which keeps
+  // a tab drawing a dozen plots at 25 Hz light, in software rendering too (docs/web.md).
+  options.bucket_s = 0.02;
+  tentacle::config::DetectionServiceConfig config;
+  if (!o.detection_config.empty()) tentacle::config::LoadTextFile(o.detection_config, config);
+  options.detector = tentacle::detection::ContactDetectorConfigFromSettings(config.detector());
+  options.coil_only = config.coil_only();
+  if (config.motor_ids_size() > 0) {
+    options.detector_motors.assign(config.motor_ids().begin(), config.motor_ids().end());
+  }
+  return options;
+}
 
 // The build's (or the installation's) share folder beside bin/: <bin>/../share/tentacle-web.
 std::string DefaultAssets() {
@@ -48,24 +75,45 @@ std::string CheckOptions(const WebOptions& o) {
   if (!o.assets.empty() && !std::filesystem::is_directory(o.assets, ec)) {
     return "--assets: '" + o.assets + "' is not a folder";
   }
+  if (!o.recording.empty() && !std::filesystem::is_regular_file(o.recording, ec)) {
+    return "--recording: '" + o.recording + "' is not a file";
+  }
   return "";
 }
 
 class WebService {
  public:
   WebService(tentacle::app::App& app, transport::Node& node, const WebOptions& o)
-      : app_(app), node_(node), server_(ServerOptionsOf(o, this)) {
+      : app_(app),
+        node_(node),
+        model_options_(ModelOptionsOf(o)),
+        live_(o.recording.empty() ? std::make_unique<web_service::LiveSource>(node) : nullptr),
+        recording_(o.recording.empty()
+                       ? nullptr
+                       : std::make_unique<web_service::RecordingSource>(o.recording)),
+        server_(ServerOptionsOf(o, this)) {
     // Held while the channels are added: a client's subscribe that comes in between waits here.
     std::lock_guard<std::mutex> lock(readers_mutex_);
-    for (const auto& entry : tentacle::msg::kTopicCatalog) {
-      const std::uint32_t channel =
-          server_.AddChannel(entry.topic, "cdr", entry.type_name, entry.idl, "omgidl");
-      topics_[channel] = entry.topic;
+    web_service::FeedClock& clock =
+        live_ ? static_cast<web_service::FeedClock&>(*live_) : *recording_;
+    feed_ = std::make_unique<web_service::DashboardFeed>(server_, model_options_, clock,
+                                                         node.domain_id());
+    if (live_) live_->Attach(*feed_);
+    if (recording_) recording_->Attach(*feed_);
+    // A recording shows on the dashboard only: the live topics would be another session's.
+    if (live_) {
+      for (const auto& entry : tentacle::msg::kTopicCatalog) {
+        const std::uint32_t channel =
+            server_.AddChannel(entry.topic, "cdr", entry.type_name, entry.idl, "omgidl");
+        topics_[channel] = entry.topic;
+      }
     }
     const std::string host = o.bind == "0.0.0.0" ? "127.0.0.1" : o.bind;
     const std::string where = host + ":" + std::to_string(server_.port());
-    spdlog::info("tentacle-web: http://{}/ (Foxglove: ws://{}) serving {} topic(s){}", where, where,
-                 topics_.size(), o.assets.empty() ? "" : ", files from " + o.assets);
+    spdlog::info("tentacle-web: http://{}/ (Foxglove: ws://{}) serving {}{}", where, where,
+                 live_ ? std::to_string(topics_.size()) + " topic(s) and the dashboard"
+                       : "the dashboard of " + o.recording,
+                 o.assets.empty() ? "" : ", files from " + o.assets);
   }
 
   void Run() {
@@ -76,6 +124,15 @@ class WebService {
       stopping_ = true;
       readers_.clear();  // no Publish after this
     }
+    // Nothing feeds the dashboard, then its frames stop: the sources and the feed end before
+    // the server does.
+    if (live_) live_->Stop();
+    if (recording_) recording_->Stop();
+    feed_->SetWatched(false);
+    spdlog::info("tentacle-web: {} dashboard frame(s) sent{}", feed_->frames_sent(),
+                 feed_->undecodable() > 0
+                     ? fmt::format(", {} sample(s) not of their type ignored", feed_->undecodable())
+                     : std::string());
     const auto c = server_.counts();
     const double cpu_s = transport::ProcessCpuSeconds();
     const double wall_s =
@@ -97,6 +154,19 @@ class WebService {
     options.on_demand = [service](std::uint32_t channel, bool watched) {
       service->OnDemand(channel, watched);
     };
+    if (!o.recording.empty()) {
+      options.http_api = [service](std::string_view method, std::string_view resource,
+                                   const std::string& body) {
+        const std::string_view path = resource.substr(0, resource.find('?'));
+        if (path != "/api/playback") {
+          web::HttpReply reply;
+          reply.status = 404;
+          reply.body = "not found: the API is /api/playback\n";
+          return reply;
+        }
+        return service->recording_->Control(method, body);
+      };
+    }
     return options;
   }
 
@@ -105,8 +175,17 @@ class WebService {
   // On the server's thread; creating a reader takes a few ms there.
   void OnDemand(std::uint32_t channel, bool watched) {
     std::lock_guard<std::mutex> lock(readers_mutex_);
+    if (stopping_ || !feed_) return;
+    if (channel == feed_->channel()) {
+      // The readers first, then the frames; the frames stop before the readers go.
+      if (watched && live_) live_->SetWatched(true);
+      if (watched && recording_) recording_->SetWatched(true);
+      feed_->SetWatched(watched);
+      if (!watched && live_) live_->SetWatched(false);
+      return;
+    }
     const auto topic = topics_.find(channel);
-    if (stopping_ || topic == topics_.end()) return;  // not a DDS channel of ours
+    if (topic == topics_.end()) return;  // not a DDS channel of ours
     if (!watched) {
       readers_.erase(channel);
       return;
@@ -117,16 +196,12 @@ class WebService {
           const std::int64_t start_ns = transport::MonotonicNs();
           server_.Publish(channel, static_cast<std::uint64_t>(transport::RealtimeNs()), sample.data,
                           sample.size);
-          Batcher().AfterDelivery(start_ns);
+          // The recorder's batching of the receive threads' wake-ups (libs/recording): one per
+          // 20 ms instead of one per sample, for at most 20 ms of delay on a screen.
+          tentacle::recording::DeliveryBatcher::ForThisThread(std::chrono::milliseconds(20))
+              .AfterDelivery(start_ns);
         },
         transport::ObserverReaderOptions(topic->second));
-  }
-
-  // The recorder's batching of the receive threads' wake-ups (libs/recording): one per 20 ms
-  // instead of one per sample, for at most 20 ms of delay on a screen. One per receiving thread.
-  static tentacle::recording::DeliveryBatcher& Batcher() {
-    thread_local tentacle::recording::DeliveryBatcher batcher{std::chrono::milliseconds(20)};
-    return batcher;
   }
 
   tentacle::app::App& app_;
@@ -136,8 +211,13 @@ class WebService {
   std::map<std::uint32_t, std::string_view> topics_;  // channel id -> catalog topic
   std::map<std::uint32_t, std::unique_ptr<transport::RawReader>> readers_;  // watched channels
   bool stopping_ = false;
-  // Last: its thread (on_demand) uses the members above; Run() empties readers_ before it goes.
+  tentacle::dashboard::ModelOptions model_options_;
+  std::unique_ptr<web_service::LiveSource> live_;            // the live domain, or
+  std::unique_ptr<web_service::RecordingSource> recording_;  // --recording
+  // Its thread (on_demand, http_api) uses the members above; Run() empties readers_ and stops
+  // the sources and the feed before it goes.
   web::FoxgloveServer server_;
+  std::unique_ptr<web_service::DashboardFeed> feed_;  // publishes on server_: made after it
 };
 
 }  // namespace
@@ -155,6 +235,14 @@ int main(int argc, char** argv) {
   f.AddString("assets",
               "folder of the files served over HTTP (default: <bin>/../share/tentacle-web)",
               &o.assets);
+  f.AddString("recording",
+              "serve the dashboard of this MCAP recording (tentacle-record's), with play, pause, "
+              "seek and rate, instead of the live domain",
+              &o.recording);
+  f.AddString("detection-config",
+              "tentacle-detection's config file, for the detector the dashboard mirrors to draw "
+              "the slope and threshold (default: the detector's defaults)",
+              &o.detection_config);
   // No real time: a browser's view is never part of the loop, and its threads (Asio's, the DDS
   // readers') must not take a core from the loop's processes.
   return tentacle::app::RunServiceWithoutConfig<WebService>(

@@ -100,3 +100,27 @@ if(TARGET foxglove_ws_test)
       TENTACLE_FOXGLOVE_CHECK="${CMAKE_CURRENT_SOURCE_DIR}/foxglove_ws_check.cjs")
   set_tests_properties(foxglove_ws_test PROPERTIES FIXTURES_REQUIRED npm_modules)
 endif()
+
+# The dashboard in a real browser (dashboard_check.cjs: Debian's chromium, headless, through
+# playwright-core): a recording played with its controls, and the live rig.
+foreach(test web_recording_test web_dashboard_test)
+  if(test STREQUAL "web_dashboard_test")
+    tentacle_cc_test(NAME ${test} SRCS ${test}.cc
+      DEPS tentacle::test_support tentacle::textio nlohmann_json::nlohmann_json
+      LABELS multiprocess TIMEOUT 180 RESOURCE_LOCK rig)
+  else()
+    tentacle_cc_test(NAME ${test} SRCS ${test}.cc
+      DEPS tentacle::test_support tentacle::textio nlohmann_json::nlohmann_json
+      LABELS multiprocess TIMEOUT 120)
+  endif()
+  if(TARGET ${test})
+    target_compile_definitions(${test} PRIVATE TENTACLE_NPM_DIR="${TENTACLE_NPM_DIR}"
+        TENTACLE_BINARY_DIR="${CMAKE_BINARY_DIR}"
+        TENTACLE_DASHBOARD_CHECK="${CMAKE_CURRENT_SOURCE_DIR}/dashboard_check.cjs")
+    set_tests_properties(${test} PROPERTIES FIXTURES_REQUIRED npm_modules)
+  endif()
+endforeach()
+if(TARGET web_dashboard_test)
+  add_dependencies(web_dashboard_test ${TENTACLE_RIG_EXECUTABLES})
+  add_dependencies(web_recording_test tentacle-web)
+endif()

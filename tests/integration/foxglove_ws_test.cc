@@ -106,8 +106,16 @@ TEST_F(FoxgloveWsTest, FoxglovesClientSeesEveryTopicReceivesAtTheRatesAndDecodes
 
   EXPECT_EQ(report["serverInfo"]["name"], "tentacle-web");
   EXPECT_TRUE(report["serverInfo"]["capabilities"].empty()) << "read-only";
-  // Every catalog topic, once, as cdr with its omgidl schema.
-  ASSERT_EQ(report["channels"].size(), msg::kTopicCatalog.size()) << report["channels"].dump();
+  // Every catalog topic, once, as cdr with its omgidl schema, and the dashboard's JSON channel.
+  ASSERT_EQ(report["channels"].size(), msg::kTopicCatalog.size() + 1) << report["channels"].dump();
+  int dashboards = 0;
+  for (const auto& channel : report["channels"]) {
+    if (channel["topic"] != "tentacle/web/dashboard") continue;
+    ++dashboards;
+    EXPECT_EQ(channel["encoding"], "json");
+    EXPECT_EQ(channel["schemaEncoding"], "jsonschema");
+  }
+  EXPECT_EQ(dashboards, 1);
   for (const auto& entry : msg::kTopicCatalog) {
     int found = 0;
     for (const auto& channel : report["channels"]) {

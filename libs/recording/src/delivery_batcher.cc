@@ -26,6 +26,11 @@ std::int64_t VoluntarySwitches() {
 
 }  // namespace
 
+DeliveryBatcher& DeliveryBatcher::ForThisThread(std::chrono::nanoseconds period) {
+  thread_local DeliveryBatcher batcher{period};
+  return batcher;
+}
+
 DeliveryBatcher::DeliveryBatcher(std::chrono::nanoseconds period) : period_ns_(period.count()) {
   if (period_ns_ <= 0) throw std::invalid_argument("DeliveryBatcher: the period must be positive");
 }

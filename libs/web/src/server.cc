@@ -375,8 +375,11 @@ class FoxgloveServer::Impl {
   void OnHttp(connection_hdl hdl) {
     http_requests_.fetch_add(1, std::memory_order_relaxed);
     const auto con = server_.get_con_from_hdl(hdl);
+    const std::string& resource = con->get_resource();
     const HttpReply reply =
-        ServeFile(options_.assets_dir, con->get_request().get_method(), con->get_resource());
+        options_.http_api && resource.rfind("/api/", 0) == 0
+            ? options_.http_api(con->get_request().get_method(), resource, con->get_request_body())
+            : ServeFile(options_.assets_dir, con->get_request().get_method(), resource);
     con->set_status(static_cast<websocketpp::http::status_code::value>(reply.status));
     for (const auto& [name, value] : reply.headers) con->replace_header(name, value);
     con->set_body(reply.body);

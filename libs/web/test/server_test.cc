@@ -462,6 +462,39 @@ TEST(FoxgloveServer, ServesFilesOverHttpOnTheSamePort) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(FoxgloveServer, AnswersApiPathsWithTheHookAndEverythingElseWithFiles) {
+  const std::string dir = ::testing::TempDir() + "/web_api_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/index.html") << "<p>files</p>";
+  ServerOptions options = Options();
+  options.assets_dir = dir;
+  std::string seen;
+  options.http_api = [&](std::string_view method, std::string_view resource,
+                         const std::string& body) {
+    seen = std::string(method) + " " + std::string(resource) + " " + body;
+    HttpReply reply;
+    reply.status = 200;
+    reply.headers = {{"Content-Type", "application/json"}};
+    reply.body = "{\"ok\":true}";
+    return reply;
+  };
+  FoxgloveServer server(options);
+  const auto request = [&](const std::string& text) {
+    RawSocket socket(server.port());
+    socket.Write(text);
+    return socket.ReadAll();
+  };
+  const std::string api = request(
+      "POST /api/playback HTTP/1.1\r\nHost: x\r\nConnection: close\r\nContent-Length: 13\r\n\r\n"
+      "{\"play\":true}");
+  EXPECT_EQ(api.rfind("HTTP/1.1 200", 0), 0u) << api;
+  EXPECT_NE(api.find("{\"ok\":true}"), std::string::npos) << api;
+  EXPECT_EQ(seen, "POST /api/playback {\"play\":true}");
+  const std::string file = request("GET / HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  EXPECT_NE(file.find("<p>files</p>"), std::string::npos) << file;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(FoxgloveServer, ListeningOnABusyPortNamesTheAddress) {
   FoxgloveServer first(Options());
   ServerOptions options = Options();

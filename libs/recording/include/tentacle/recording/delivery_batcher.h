@@ -24,6 +24,9 @@ class DeliveryBatcher {
  public:
   /// `period` > 0: the tick.
   explicit DeliveryBatcher(std::chrono::nanoseconds period);
+  /// The calling thread's own batcher (one per receiving thread), made with `period` on the
+  /// thread's first call; later calls on that thread get it whatever their period.
+  static DeliveryBatcher& ForThisThread(std::chrono::nanoseconds period);
 
   /// For a delivery that ended at `now_ns` (monotonic), `waited` whether the thread had waited
   /// for it: the time to sleep until (same clock), or 0 to go on at once. One thread per batcher.

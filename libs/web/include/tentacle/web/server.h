@@ -18,6 +18,8 @@
 #include <string>
 #include <string_view>
 
+#include "tentacle/web/http_files.h"
+
 namespace tentacle::web {
 
 struct ServerOptions {
@@ -39,6 +41,12 @@ struct ServerOptions {
   /// loses its last (false), so that a source may run only while someone watches. Must not
   /// block for long (it holds up every client).
   std::function<void(std::uint32_t channel_id, bool watched)> on_demand;
+  /// Answers the HTTP requests whose path starts with /api/ instead of the files (the recording
+  /// player's controls); empty: those paths are files like any other. On the server's thread;
+  /// the body is at most max_client_message_bytes.
+  std::function<HttpReply(std::string_view method, std::string_view resource,
+                          const std::string& body)>
+      http_api;
 };
 
 /// Figures of the server since it started (thread-safe reads).

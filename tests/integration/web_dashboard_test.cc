@@ -1,0 +1,107 @@
+// The live view on the whole simulated rig (domain 88, WEB_PORT=0), watched in Debian's headless
+// chromium (dashboard_check.cjs, playwright-core) through the rig's grasp: at least 20 updates/s;
+// new points on every plot (both EMG channels' raw signal and envelope, the activation, the
+// velocity command, both servos' current); the health table lists the five services alive; the
+// contact is shown; and tentacle-haptics, killed (SIGKILL) mid-run, turns GONE on the page within
+// a second. The launcher restarts it, as its manifest says. The screenshot is
+// build/web-dashboard.png.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <sstream>
+#include <thread>
+
+#include "process.h"
+#include "tentacle/textio/lines.h"
+#include "web_check.h"
+
+namespace tentacle::testing {
+namespace {
+
+std::string Joined(const std::vector<std::string>& lines) {
+  std::string text;
+  for (const auto& l : lines) text += l + "\n";
+  return text;
+}
+
+// The pid of `parent`'s child whose command name is `comm` (15 characters at most), or 0.
+pid_t ChildNamed(pid_t parent, const std::string& comm) {
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(entry.path() / "stat");
+    std::string line;
+    if (!std::getline(stat, line)) continue;
+    const auto open = line.find('('), close = line.rfind(')');
+    if (open == std::string::npos || close == std::string::npos) continue;
+    std::istringstream rest(line.substr(close + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (ppid == parent && line.substr(open + 1, close - open - 1) == comm) {
+      return static_cast<pid_t>(std::stol(name));
+    }
+  }
+  return 0;
+}
+
+std::int64_t UnixMs() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+TEST(WebDashboard, TheLiveRigOnThePageAndAKilledServiceTurnsGone) {
+  const std::string dir = ::testing::TempDir() + "/web_dashboard_" + std::to_string(getpid());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  // The board's stream starts 3 s after the launch: the grasp's coil 13.5 s later.
+  const auto t0_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                         std::chrono::system_clock::now().time_since_epoch())
+                         .count() +
+                     3'000'000'000LL;
+  ChildProcess launch(BinPath("tentacle-launch"),
+                      {std::string(TENTACLE_SOURCE_DIR) + "/deploy/sim-rig/manifest.txtpb",
+                       "--domain", "88", "--run-dir", dir, "--summary-json", dir + "/summary.json",
+                       "--start-at-ns", std::to_string(t0_ns)},
+                      {"WEB_PORT=0", "RECORDINGS_DIR=" + dir}, dir + "/launch.stderr");
+  const std::string url =
+      WaitForWebUrl([&] { return Joined(launch.AllLines()); }, std::chrono::seconds(30));
+  ASSERT_FALSE(url.empty()) << Joined(launch.AllLines());
+
+  const std::string killed_file = dir + "/haptics-killed-at";
+  const std::string screenshot = std::string(TENTACLE_BINARY_DIR) + "/web-dashboard.png";
+  auto check = std::async(std::launch::async, [&] {
+    return RunDashboardCheck({"--url", url, "--seconds", "15", "--plots",
+                              "emg0,env0,emg1,env1,activation,velocity,current1,current2",
+                              "--processes", "sensing,control,actuation,detection,haptics",
+                              "--watch", "haptics", "--killed-file", killed_file,
+                              "--gone-within-ms", "1000", "--screenshot", screenshot});
+  });
+  // Inside the check's window, before the coil.
+  std::this_thread::sleep_for(std::chrono::seconds(9));
+  const pid_t haptics = ChildNamed(launch.pid(), "tentacle-haptic");
+  ASSERT_GT(haptics, 0) << "no tentacle-haptics under the launcher";
+  ASSERT_EQ(::kill(haptics, SIGKILL), 0);
+  std::ofstream(killed_file) << UnixMs() << "\n";
+
+  const nlohmann::json report = check.get();
+  std::printf("%s\n", report.dump().c_str());
+  EXPECT_TRUE(report["failures"].empty()) << report["failures"].dump(2);
+  EXPECT_GE(report.value("updates_per_s", 0.0), 20.0);
+  ASSERT_TRUE(report["gone_after_ms"].is_number()) << report.dump(2);
+  EXPECT_LE(report["gone_after_ms"].get<double>(), 1000.0);
+  EXPECT_EQ(report.value("watched_row", ""), "GONE");
+  EXPECT_GE(report.value("contacts", 0), 1) << "the grasp's contact on the page";
+  EXPECT_TRUE(std::filesystem::exists(screenshot));
+  launch.Stop(std::chrono::seconds(15));
+}
+
+}  // namespace
+}  // namespace tentacle::testing
