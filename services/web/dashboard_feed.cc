@@ -89,7 +89,8 @@ void DashboardFeed::Loop() {
         const std::int64_t board_now = clock_.BoardNowNs();
         board_.Tick(board_now);
         model_.SetHealth(board_.ToJson(domain_, board_now));
-        next_health = now + std::chrono::milliseconds(250);
+        // Every 500 ms: the reports come at 1 Hz, and a process lost is GONE within the lease.
+        next_health = now + std::chrono::milliseconds(500);
       }
       frame = model_.TakeFrame(clock_.ModelNowS());
     }

@@ -48,9 +48,10 @@ struct WebOptions {
 // defaults without one).
 tentacle::dashboard::ModelOptions ModelOptionsOf(const WebOptions& o) {
   tentacle::dashboard::ModelOptions options;
-  // 20 ms buckets: 100 points/s per signal, 2 per pixel of a 10 s plot 500 px wide, which keeps
-  // a tab drawing a dozen plots at 25 Hz light, in software rendering too (docs/web.md).
-  options.bucket_s = 0.02;
+  // 40 ms buckets: 50 points/s per signal (its lowest and highest of each bucket), about one per
+  // pixel of a 10 s plot 500-600 px wide, which keeps a tab redrawing its plots 25 times a second
+  // light, in software rendering too (docs/web.md).
+  options.bucket_s = 0.04;
   tentacle::config::DetectionServiceConfig config;
   if (!o.detection_config.empty()) tentacle::config::LoadTextFile(o.detection_config, config);
   options.detector = tentacle::detection::ContactDetectorConfigFromSettings(config.detector());

@@ -1,12 +1,13 @@
 // The browser half of web_dashboard_test and web_recording_test: Debian's chromium, headless,
 // driven by playwright-core, opens tentacle-web's dashboard, watches it for SECONDS and reports
 // what the page received (its window.tentacle, dashboard.js) as one JSON line:
-//   updates per second, the points each plot gained, the health table's processes and states,
+//   frames taken and redraws per second, the points each plot and series gained, the health table's processes and states,
 //   with --watch NAME how long after the time written to --killed-file NAME turned GONE, with
 //   --recording that play/pause/seek work, and a screenshot.
 // Exit 1 with the reasons when a check fails (every reason in "failures").
 //   NODE_PATH=build/npm/node_modules node dashboard_check.cjs --url URL --seconds S
-//     [--min-rate 20] [--plots emg0,activation,...] [--processes a,b,...]
+//     [--min-rate 20] [--min-redraws 20] [--plots emg0,activation,...] [--series motor.1.slope,...]
+//     [--processes a,b,...]
 //     [--watch NAME --killed-file PATH --gone-within-ms 1000] [--recording]
 //     [--screenshot FILE] [--chromium /usr/bin/chromium]
 "use strict";
@@ -14,15 +15,17 @@ const fs = require("fs");
 const { chromium } = require("playwright-core");
 
 function parseArgs(argv) {
-  const o = { seconds: 5, minRate: 20, plots: [], processes: [], goneWithinMs: 1000,
+  const o = { seconds: 5, minRate: 20, minRedraws: 20, plots: [], series: [], processes: [], goneWithinMs: 1000,
               chromium: "/usr/bin/chromium", recording: false };
   for (let i = 0; i < argv.length; i++) {
     const a = argv[i], next = () => argv[++i];
     if (a === "--url") o.url = next();
     else if (a === "--seconds") o.seconds = Number(next());
     else if (a === "--min-rate") o.minRate = Number(next());
+    else if (a === "--min-redraws") o.minRedraws = Number(next());
     else if (a === "--plots") o.plots = next().split(",").filter(Boolean);
     else if (a === "--processes") o.processes = next().split(",").filter(Boolean);
+    else if (a === "--series") o.series = next().split(",").filter(Boolean);
     else if (a === "--watch") o.watch = next();
     else if (a === "--killed-file") o.killedFile = next();
     else if (a === "--gone-within-ms") o.goneWithinMs = Number(next());
@@ -84,21 +87,36 @@ async function main() {
     }
     const b = await snap();
     const seconds = (Date.now() - t0) / 1000;
-    report.updates_per_s = (b.frames - a.frames) / seconds;
+    // Updates the user sees: redraws of the page with new data (dashboard.js draws once per
+    // animation frame from the newest frame); frames_per_s is what arrived.
+    report.updates_per_s = (b.renders - a.renders) / seconds;
+    report.frames_per_s = (b.frames - a.frames) / seconds;
+    report.series_gained = {};
+    for (const [key, n] of Object.entries(b.series)) report.series_gained[key] = n - (a.series[key] || 0);
+    report.series_total = b.series;
     report.frames = b.frames;
     report.page_ms_per_frame = b.frameMs;
+    report.page_ms = { plots: b.plotsMs, state: b.stateMs, health: b.healthMs };
     report.points_gained = {};
     for (const [id, n] of Object.entries(b.points)) report.points_gained[id] = n - (a.points[id] || 0);
     report.points_total = b.points;
     report.health = b.health;
     report.contacts = b.contacts;
     report.mode = b.mode;
-    if (report.updates_per_s < o.minRate) {
-      failures.push(`${report.updates_per_s.toFixed(1)} updates/s, fewer than ${o.minRate}`);
+    if (report.updates_per_s < o.minRedraws) {
+      failures.push(`${report.updates_per_s.toFixed(1)} redraws/s, fewer than ${o.minRedraws}`);
+    }
+    // The page keeps up: every frame the server sends (25/s) arrives and goes into the plots at
+    // once, with no backlog, however often the machine lets the page redraw.
+    if (report.frames_per_s < o.minRate) {
+      failures.push(`${report.frames_per_s.toFixed(1)} frames/s taken, fewer than ${o.minRate}`);
     }
     for (const id of o.plots) {
       if (!(id in b.points)) failures.push(`no plot ${id} on the page`);
       else if (report.points_gained[id] <= 0) failures.push(`plot ${id} received no new point`);
+    }
+    for (const key of o.series) {
+      if (!b.series[key]) failures.push(`series ${key} never received a point`);
     }
     for (const p of o.processes) {
       if (!(p in b.health)) failures.push(`process ${p} is not in the health table`);

@@ -1,8 +1,10 @@
 // The live view on the whole simulated rig (domain 88, WEB_PORT=0), watched in Debian's headless
-// chromium (dashboard_check.cjs, playwright-core) through the rig's grasp: at least 20 updates/s;
-// new points on every plot (both EMG channels' raw signal and envelope, the activation, the
-// velocity command, both servos' current); the health table lists the five services alive; the
-// contact is shown; and tentacle-haptics, killed (SIGKILL) mid-run, turns GONE on the page within
+// chromium (dashboard_check.cjs, playwright-core) through the rig's grasp: every frame taken at
+// once (at least 20/s: the server sends 25) and at least 15 redraws/s, the page sharing the two
+// cores with the real-time rig; new points on every series (both EMG channels' raw signal and
+// envelope, the activation, the intention, the velocity command, both servos' current, the
+// detector's slope and threshold); the health table lists the five services alive; the contact
+// is shown; and tentacle-haptics, killed (SIGKILL) mid-run, turns GONE on the page within
 // a second. The launcher restarts it, as its manifest says. The screenshot is
 // build/web-dashboard.png.
 #include <gtest/gtest.h>
@@ -78,11 +80,29 @@ TEST(WebDashboard, TheLiveRigOnThePageAndAKilledServiceTurnsGone) {
   const std::string killed_file = dir + "/haptics-killed-at";
   const std::string screenshot = std::string(TENTACLE_BINARY_DIR) + "/web-dashboard.png";
   auto check = std::async(std::launch::async, [&] {
-    return RunDashboardCheck({"--url", url, "--seconds", "15", "--plots",
-                              "emg0,env0,emg1,env1,activation,velocity,current1,current2",
-                              "--processes", "sensing,control,actuation,detection,haptics",
-                              "--watch", "haptics", "--killed-file", killed_file,
-                              "--gone-within-ms", "1000", "--screenshot", screenshot});
+    // Every frame (25/s) taken at once; redraws as often as the machine allows beside a
+    // real-time rig on its two cores: at least 15/s (docs/web.md has the figures).
+    return RunDashboardCheck({"--url",
+                              url,
+                              "--seconds",
+                              "15",
+                              "--min-redraws",
+                              "15",
+                              "--plots",
+                              "emg0,emg1,activation,velocity,motor1,motor2",
+                              "--series",
+                              "emg.raw.0,emg.envelope.0,emg.raw.1,emg.envelope.1,activation.0,"
+                              "intention,motor.1.current,motor.2.current",
+                              "--processes",
+                              "sensing,control,actuation,detection,haptics",
+                              "--watch",
+                              "haptics",
+                              "--killed-file",
+                              killed_file,
+                              "--gone-within-ms",
+                              "1000",
+                              "--screenshot",
+                              screenshot});
   });
   // Inside the check's window, before the coil.
   std::this_thread::sleep_for(std::chrono::seconds(9));
@@ -94,11 +114,14 @@ TEST(WebDashboard, TheLiveRigOnThePageAndAKilledServiceTurnsGone) {
   const nlohmann::json report = check.get();
   std::printf("%s\n", report.dump().c_str());
   EXPECT_TRUE(report["failures"].empty()) << report["failures"].dump(2);
-  EXPECT_GE(report.value("updates_per_s", 0.0), 20.0);
+  EXPECT_GE(report.value("frames_per_s", 0.0), 20.0);
+  EXPECT_GE(report.value("updates_per_s", 0.0), 15.0);
   ASSERT_TRUE(report["gone_after_ms"].is_number()) << report.dump(2);
   EXPECT_LE(report["gone_after_ms"].get<double>(), 1000.0);
   EXPECT_EQ(report.value("watched_row", ""), "GONE");
   EXPECT_GE(report.value("contacts", 0), 1) << "the grasp's contact on the page";
+  EXPECT_GT(report["series_total"].value("motor.1.slope", 0), 0) << "the detector's slope";
+  EXPECT_GT(report["series_total"].value("motor.1.threshold", 0), 0);
   EXPECT_TRUE(std::filesystem::exists(screenshot));
   launch.Stop(std::chrono::seconds(15));
 }

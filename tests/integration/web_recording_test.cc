@@ -35,14 +35,15 @@ TEST(WebRecording, PlaysTheFixtureWithPauseSeekAndPlay) {
   const std::string url = WaitForWebUrl([&] { return ReadText(log); }, std::chrono::seconds(20));
   ASSERT_FALSE(url.empty()) << ReadText(log);
   const std::string screenshot = std::string(TENTACLE_BINARY_DIR) + "/web-recording.png";
-  const auto report = RunDashboardCheck({"--url", url, "--seconds", "3", "--recording", "--plots",
-                                         "velocity,current1,current2", "--screenshot", screenshot});
+  const auto report = RunDashboardCheck(
+      {"--url", url, "--seconds", "3", "--recording", "--plots", "velocity,motor1,motor2",
+       "--series", "motor.1.slope,motor.1.threshold", "--screenshot", screenshot});
   std::printf("%s\n", report.dump().c_str());
   EXPECT_TRUE(report["failures"].empty()) << report["failures"].dump(2);
   EXPECT_GE(report.value("updates_per_s", 0.0), 20.0);
   // The fixture's contact, and the detector mirrored from deploy/sim-rig/detection.txtpb drawn.
   EXPECT_GE(report.value("contacts", 0), 1);
-  EXPECT_GT(report["points_total"].value("slope1", 0), 0) << report["points_total"].dump();
+  EXPECT_GT(report["series_total"].value("motor.1.slope", 0), 0) << report["series_total"].dump();
   EXPECT_TRUE(std::filesystem::exists(screenshot));
   EXPECT_EQ(web.Stop(), 0) << ReadText(log);
   std::filesystem::remove_all(dir);

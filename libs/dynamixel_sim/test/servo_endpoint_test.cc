@@ -175,6 +175,30 @@ TEST_F(Bus, FrameReaderSkipsGarbageAndKeepsSplitPackets) {
   EXPECT_EQ(reader.garbage_bytes(), 3u);
 }
 
+// The actuation's goal Sync Write of +3 / -3 rad/s as a host writes it (its payload ends in
+// 83 FF FF FF), split at every byte: the reader hands out the one packet every time.
+TEST_F(Bus, FrameReaderTakesAGoalSyncWriteSplitAnywhere) {
+  const std::vector<std::uint8_t> sync = {0xFF, 0xFF, 0xFD, 0x00, 0xFE, 0x11, 0x00, 0x83,
+                                          0x68, 0x00, 0x04, 0x00, 0x01, 0x7D, 0x00, 0x00,
+                                          0x00, 0x02, 0x83, 0xFF, 0xFF, 0xFF, 0x3F, 0x7E};
+  for (std::size_t split = 0; split <= sync.size(); ++split) {
+    FrameReader reader;
+    Frame frame;
+    Packet packet;
+    std::size_t taken = reader.Feed(sync.data(), split);
+    int packets = 0;
+    while (reader.Next(frame, packet)) ++packets;
+    while (taken < sync.size()) {
+      taken += reader.Feed(sync.data() + taken, sync.size() - taken);
+      while (reader.Next(frame, packet)) ++packets;
+    }
+    ASSERT_EQ(packets, 1) << "split at " << split;
+    EXPECT_EQ(frame.kind, Frame::Kind::kPacket) << "split at " << split;
+    EXPECT_EQ(packet.instruction, static_cast<std::uint8_t>(dynamixel::Instruction::kSyncWrite));
+    EXPECT_EQ(packet.param_count, 14u) << "split at " << split;
+  }
+}
+
 TEST_F(Bus, EepromIsLockedWhileTorqueIsOn) {
   ASSERT_EQ(Write1(1, xm::kTorqueEnable.address, 1), 0);
   EXPECT_EQ(Write1(1, xm::kOperatingMode.address, xm::kVelocityMode),

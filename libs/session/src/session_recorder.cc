@@ -84,7 +84,18 @@ void SessionRecorder::OnMotor(const MotorSample& m) {
 
 void SessionRecorder::OnContact(const ContactSample& c) {
   if (!c.detected) return;
-  if (first_detection_ns_ == 0) first_detection_ns_ = c.detection_time_ns;
+  if (first_detection_ns_ == 0) {
+    first_detection_ns_ = c.detection_time_ns;
+    // The band's acknowledgement can reach this process before the detection does (two topics,
+    // two paths): the cue frames acknowledged so far count too.
+    for (const std::int64_t ack : early_cue_acks_) {
+      if (ack >= first_detection_ns_) {
+        cue_ack_ns_ = ack;
+        break;
+      }
+    }
+    early_cue_acks_.clear();
+  }
   if (contact_time_ns_ != 0 && c.detection_time_ns >= contact_time_ns_) {
     if (detection_time_ns_ == 0 && !released_) {
       detection_time_ns_ = c.detection_time_ns;
@@ -109,6 +120,9 @@ void SessionRecorder::OnTactors(const TactorSample& s) {
   if (s.contact_cue && cue_ack_ns_ == 0 && first_detection_ns_ != 0 &&
       s.ack_time_ns >= first_detection_ns_) {
     cue_ack_ns_ = s.ack_time_ns;
+  }
+  if (s.contact_cue && first_detection_ns_ == 0 && early_cue_acks_.size() < kMaxEarlyCueAcks) {
+    early_cue_acks_.push_back(s.ack_time_ns);
   }
 }
 

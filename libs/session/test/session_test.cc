@@ -221,6 +221,21 @@ TEST(SessionRecorder, CueLatencyFromTheDetectionToTheBandsFirstCueFrame) {
   EXPECT_EQ(silent.Summarize().contact_cues, 0);
 }
 
+// The band's acknowledgement of the cue reached the session before the detection did (two
+// topics, two paths; seen once in 20 CI trials, where it read as a 67 ms latency): the cue frame
+// acknowledged 0.4 ms after the detection counts, not the next pulse.
+TEST(SessionRecorder, CueAcknowledgedBeforeTheDetectionArrivedStillCounts) {
+  SessionRecorder rec(MakeSetup());
+  rec.OnTactors(Cue(true, kT0 + 900 * kMs));  // a cue before this detection: not its own
+  rec.OnTactors(Cue(false, kT0 + 950 * kMs));
+  rec.OnTactors(Cue(true, kT0 + 1000 * kMs + 400'000));
+  rec.OnContact({true, kT0 + 1000 * kMs});
+  rec.OnTactors(Cue(true, kT0 + 1066 * kMs));
+  const Summary s = rec.Summarize();
+  ASSERT_TRUE(s.contact_cue_latency_ms.has_value());
+  EXPECT_NEAR(*s.contact_cue_latency_ms, 0.4, 1e-9);
+}
+
 TEST(SessionRecorder, OverloadsCountEachServoShuttingDownOnce) {
   SessionRecorder rec(MakeSetup());
   MotorSample m = Motor(kT0 + 100 * kMs, 0.0, 600.0);

@@ -13,9 +13,11 @@ const COLORS = ["#58a6ff", "#f0883e", "#3fb950", "#d2a8ff", "#ff7b72", "#e3b341"
 const stats = {
   frames: 0, firstFrameAt: 0, lastFrameAt: 0, connected: false, mode: "",
   points: {},    // plot id -> points received
+  series: {},    // series name -> points received
+  renders: 0,    // redraws of the page with new data
   health: {},    // process -> state
   contacts: 0, errors: [],
-  frameMs: 0,    // time the page takes per frame, ms (moving average)
+  frameMs: 0,    // time a redraw takes, ms (moving average; uPlot's own drawing follows)
 };
 window.tentacle = stats;
 
@@ -109,6 +111,7 @@ class Plot {
       if (!s) return;
       for (let i = 0; i < s.t.length; i++) this.insert(k, s.t[i], s.v[i]);
       added += s.t.length;
+      stats.series[d.key] = (stats.series[d.key] || 0) + s.t.length;
     });
     stats.points[this.id] += added;
   }
@@ -139,16 +142,15 @@ const plots = {};
 let emgChannels = 0;
 const motorIds = new Set();
 
+// Per channel one plot: the raw signal (left axis) and its envelope (right axis).
 function ensureEmgPlots(channels) {
   const parent = document.getElementById("emg-plots");
   for (; emgChannels < channels; emgChannels++) {
     const c = emgChannels;
-    plots["emg" + c] = new Plot(parent, "emg" + c, `EMG channel ${c}: raw signal`,
-      [{ key: `emg.raw.${c}`, label: "raw", color: COLORS[c % COLORS.length], scale: "counts" }],
-      [{ scale: "counts", label: "ADC counts" }]);
-    plots["env" + c] = new Plot(parent, "env" + c, `EMG channel ${c}: envelope`,
-      [{ key: `emg.envelope.${c}`, label: "envelope", color: COLORS[(c + 2) % COLORS.length], scale: "counts", width: 1.5 }],
-      [{ scale: "counts", label: "ADC counts" }]);
+    plots["emg" + c] = new Plot(parent, "emg" + c, `EMG channel ${c}: raw signal and envelope`,
+      [{ key: `emg.raw.${c}`, label: "raw", color: COLORS[c % COLORS.length], scale: "raw" },
+       { key: `emg.envelope.${c}`, label: "envelope", color: "#3fb950", scale: "env", width: 2 }],
+      [{ scale: "raw", label: "raw, ADC counts" }, { scale: "env", label: "envelope", side: 1 }]);
   }
 }
 
@@ -173,24 +175,28 @@ function ensureMotorPlot(id, watched) {
   if (motorIds.has(id)) return;
   motorIds.add(id);
   const parent = document.getElementById("motor-plots");
-  plots["current" + id] = new Plot(parent, "current" + id, `Servo ${id}: current`,
-    [{ key: `motor.${id}.current`, label: "current", color: "#58a6ff", scale: "mA", width: 1.5 }],
-    [{ scale: "mA", label: "mA" }]);
+  const current = { key: `motor.${id}.current`, label: "current", color: "#58a6ff", scale: "mA", width: 1.5 };
   if (!watched) {
-    const note = document.createElement("div");
-    note.className = "panel muted";
-    note.textContent = `Servo ${id}: not watched by the contact detector (detection.txtpb motor_ids)`;
-    parent.appendChild(note);
+    plots["motor" + id] = new Plot(parent, "motor" + id,
+      `Servo ${id}: current (not watched by the contact detector)`, [current],
+      [{ scale: "mA", label: "mA" }]);
     return;
   }
-  plots["slope" + id] = new Plot(parent, "slope" + id, `Servo ${id}: detector slope and threshold`,
-    [{ key: `motor.${id}.slope`, label: "slope", color: "#f0883e", scale: "s", width: 1.5 },
+  plots["motor" + id] = new Plot(parent, "motor" + id,
+    `Servo ${id}: current, the detector's slope and threshold (right), contacts`,
+    [current,
+     { key: `motor.${id}.slope`, label: "slope", color: "#f0883e", scale: "s", width: 1.25 },
      { key: `motor.${id}.threshold`, label: "threshold μ+kσ", color: "#ff7b72", scale: "s", dash: [5, 5] }],
-    [{ scale: "s", label: "mA/s" }]);
+    [{ scale: "mA", label: "mA" }, { scale: "s", label: "mA/s", side: 1 }]);
 }
 
 // ---------------------------------------------------------------------------------------------
+let lastShape = "";
+
 function drawShape(shape) {
+  const key = `${shape.rotation_deg}|${shape.at_max_coiling}`;
+  if (key === lastShape) return;
+  lastShape = key;
   const canvas = document.getElementById("shape");
   const ctx = canvas.getContext("2d");
   ctx.clearRect(0, 0, canvas.width, canvas.height);
@@ -219,6 +225,12 @@ function drawShape(shape) {
   ctx.fill();
 }
 
+// Sets an element's text only when it changed: a change costs the browser a layout.
+function setText(id, text) {
+  const el = typeof id === "string" ? document.getElementById(id) : id;
+  if (el.textContent !== text) el.textContent = text;
+}
+
 function fmt(v, digits = 1) {
   return v === null || v === undefined || Number.isNaN(v) ? "–" : Number(v).toFixed(digits);
 }
@@ -227,10 +239,10 @@ function showState(state) {
   const shape = state.shape;
   if (shape) {
     drawShape(shape);
-    document.getElementById("shape-text").textContent =
+    setText("shape-text",
       `motor rotation ${fmt(shape.rotation_deg)}°, cable pull ${fmt(shape.cable_pull_mm)} mm` +
       (shape.at_max_coiling ? " — at maximum coiling (stop)" : "") +
-      (shape.at_full_extension ? " — fully extended" : "");
+      (shape.at_full_extension ? " — fully extended" : ""));
   }
   const t = state.tactors;
   if (t && t.count) {
@@ -243,21 +255,25 @@ function showState(state) {
     for (let i = 0; i < t.count; i++) {
       const on = (t.intensity && t.intensity[i]) || 0;
       const d = box.children[i];
-      d.style.background = `rgba(240, 136, 62, ${0.1 + 0.9 * on})`;
-      d.textContent = `T${i + 1} ${Math.round(on * 100)}%`;
+      const background = `rgba(240, 136, 62, ${(0.1 + 0.9 * on).toFixed(2)})`;
+      if (d.dataset.bg !== background) {
+        d.dataset.bg = background;
+        d.style.background = background;
+      }
+      setText(d, `T${i + 1} ${Math.round(on * 100)}%`);
       d.classList.toggle("zone", t.zone === i + 1);
     }
-    document.getElementById("tactor-text").textContent =
+    setText("tactor-text",
       `zone ${t.zone ?? "–"} of ${t.zone_count ?? t.count}` +
-      (t.connected === false ? " — band not connected" : "") + (t.contact_cue ? " — contact cue" : "");
+      (t.connected === false ? " — band not connected" : "") + (t.contact_cue ? " — contact cue" : ""));
   }
   const c = state.calibration;
   if (c) {
-    document.getElementById("calibration").textContent =
+    setText("calibration",
       `${c.method} of "${c.user}", channel ${c.channel}: ${c.phase}` +
       (c.phase === "rest" || c.phase === "contraction" ? ` (${fmt(c.remaining_s)} s left)` : "") +
       ` — rest ${fmt(c.rest_level)}, reference ${fmt(c.reference_level)} counts — ` +
-      (c.ready ? "ready: EMG moves the tentacle" : "not ready") + (c.reason ? ` — ${c.reason}` : "");
+      (c.ready ? "ready: EMG moves the tentacle" : "not ready") + (c.reason ? ` — ${c.reason}` : ""));
   }
 }
 
@@ -270,10 +286,7 @@ function showContacts(contacts) {
     list.prepend(li);
     if (c.kind === "detected") {
       stats.contacts++;
-      for (const id of motorIds) {
-        plots["current" + id].mark(c.t);
-        if (plots["slope" + id]) plots["slope" + id].mark(c.t);
-      }
+      for (const id of motorIds) plots["motor" + id].mark(c.t);
     }
   }
 }
@@ -281,7 +294,14 @@ function showContacts(contacts) {
 // ---------------------------------------------------------------------------------------------
 const previousMisses = {};  // "process topic role" -> deadline misses at the last update
 
+let lastHealth = "";
+
 function showHealth(health) {
+  // The table is rebuilt only when a figure in it changed.
+  const ages = new Set(["last_report_age_s", "gone_for_s", "uptime_s"]);
+  const text = JSON.stringify(health.processes || [], (k, v) => (ages.has(k) ? undefined : v));
+  if (text === lastHealth) return;
+  lastHealth = text;
   const body = document.querySelector("#health tbody");
   const rows = [];
   let alive = 0;
@@ -378,33 +398,66 @@ seekInput.addEventListener("change", () => {
 document.getElementById("speed").addEventListener("change", (e) => control({ rate: Number(e.target.value) }));
 
 // ---------------------------------------------------------------------------------------------
-let frameTimes = [];
+// A frame's data goes in at once; the page is redrawn from the newest data as soon as the
+// browser is free (a task after the frames waiting now): a browser that draws slower than the
+// frames come never falls behind the rig, it only draws less often. The browser puts the
+// redrawn canvases on the screen at its own pace.
+let renderTimes = [];
+let latest = null;        // the newest frame not drawn yet
+let latestHealth = null;  // the newest health table not drawn yet
+let scheduled = false;
 
 function onFrame(frame) {
   const now = performance.now();
   stats.frames++;
   if (!stats.firstFrameAt) stats.firstFrameAt = now;
   stats.lastFrameAt = now;
-  frameTimes.push(now);
-  while (frameTimes.length && frameTimes[0] < now - 2000) frameTimes.shift();
   const state = frame.state || {};
   if (state.emg && state.emg.channels) ensureEmgPlots(state.emg.channels);
   if (state.activation || state.velocity) ensureControlPlots();
   for (const [id, m] of Object.entries(state.motors || {})) ensureMotorPlot(Number(id), !!m.detector);
-  if (plots.activation && state.activation) plots.activation.level.value = state.activation.threshold;
   for (const p of Object.values(plots)) p.add(frame.series || {});
   showContacts(frame.contacts || []);
+  latest = frame;
+  if (frame.health) latestHealth = frame.health;
+  if (!scheduled) {
+    scheduled = true;
+    setTimeout(render, 0);
+  }
+}
+
+function render() {
+  scheduled = false;
+  const frame = latest;
+  if (!frame) return;
+  latest = null;
+  const t0 = performance.now();
+  const state = frame.state || {};
+  if (plots.activation && state.activation) plots.activation.level.value = state.activation.threshold;
   for (const p of Object.values(plots)) p.redraw(frame.time);
+  const t1 = performance.now();
   showState(state);
-  if (frame.health) showHealth(frame.health);
-  if (frame.playback) showPlayback(frame.playback);
-  else if (stats.mode !== "live") {
+  const t2 = performance.now();
+  if (latestHealth) {
+    showHealth(latestHealth);
+    latestHealth = null;
+  }
+  const t3 = performance.now();
+  stats.plotsMs = 0.9 * (stats.plotsMs || 0) + 0.1 * (t1 - t0);
+  stats.stateMs = 0.9 * (stats.stateMs || 0) + 0.1 * (t2 - t1);
+  stats.healthMs = 0.9 * (stats.healthMs || 0) + 0.1 * (t3 - t2);
+  if (frame.playback) {
+    showPlayback(frame.playback);
+    stats.mode = "recording";
+  } else if (stats.mode !== "live") {
     stats.mode = "live";
     document.getElementById("mode").textContent = "live";
   }
-  if (frame.playback) stats.mode = "recording";
-  document.getElementById("rate").textContent = `${(frameTimes.length / 2).toFixed(0)} updates/s`;
-  stats.frameMs = 0.9 * stats.frameMs + 0.1 * (performance.now() - now);
+  stats.renders++;
+  renderTimes.push(t0);
+  while (renderTimes.length && renderTimes[0] < t0 - 2000) renderTimes.shift();
+  setText("rate", `${(renderTimes.length / 2).toFixed(0)} updates/s`);
+  stats.frameMs = 0.9 * stats.frameMs + 0.1 * (performance.now() - t0);
 }
 
 function connect() {

@@ -188,6 +188,9 @@ class SessionRecorder {
   int false_contacts_ = 0;
   std::int64_t first_detection_ns_ = 0;  // of any detection, for the cue
   std::int64_t cue_ack_ns_ = 0;          // the first cue frame acknowledged after it
+  // Cue frames acknowledged before any detection reached this process (bounded).
+  static constexpr std::size_t kMaxEarlyCueAcks = 64;
+  std::vector<std::int64_t> early_cue_acks_;
   int contact_cues_ = 0;
   bool in_cue_ = false;
   bool gripping_ = false;  // from the true detection until the user asks to uncoil
