@@ -199,6 +199,22 @@ TEST_F(Bus, FrameReaderTakesAGoalSyncWriteSplitAnywhere) {
   }
 }
 
+TEST_F(Bus, GoalSyncWriteSetsBothServos) {
+  VelocityModeTorqueOn(1);
+  VelocityModeTorqueOn(2);
+  const std::vector<std::uint8_t> sync = {0xFF, 0xFF, 0xFD, 0x00, 0xFE, 0x11, 0x00, 0x83,
+                                          0x68, 0x00, 0x04, 0x00, 0x01, 0x7D, 0x00, 0x00,
+                                          0x00, 0x02, 0x83, 0xFF, 0xFF, 0xFF, 0x3F, 0x7E};
+  FrameReader reader;
+  reader.Feed(sync.data(), sync.size());
+  Frame frame;
+  Packet packet;
+  ASSERT_TRUE(reader.Next(frame, packet));
+  EXPECT_EQ(endpoint_.Handle(packet, now_ns_), 0u);
+  EXPECT_EQ(ReadValue(1, xm::kGoalVelocity), 125);
+  EXPECT_EQ(ReadValue(2, xm::kGoalVelocity), -125);
+}
+
 TEST_F(Bus, EepromIsLockedWhileTorqueIsOn) {
   ASSERT_EQ(Write1(1, xm::kTorqueEnable.address, 1), 0);
   EXPECT_EQ(Write1(1, xm::kOperatingMode.address, xm::kVelocityMode),

@@ -120,7 +120,11 @@ std::size_t SerialPort::Read(std::uint8_t* buffer, std::size_t capacity,
 }
 
 void SerialPort::Flush() {
-  if (fd_ >= 0) tcflush(fd_, TCIOFLUSH);
+  // TCIFLUSH, not TCIOFLUSH: flushing the output too dropped a Sync Write still in the tty's
+  // queue whenever the next transaction came before the kernel had passed it on (the goal lost,
+  // the servos standing for up to a second; the simulator's test caught it on a pty whose
+  // transfer work ran late).
+  if (fd_ >= 0) tcflush(fd_, TCIFLUSH);
 }
 
 void SerialPort::Close() {

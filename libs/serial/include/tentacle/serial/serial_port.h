@@ -43,7 +43,9 @@ class SerialPort {
   /// bytes read (0 on timeout). Throws SerialError when the device is gone (hang-up, EIO).
   std::size_t Read(std::uint8_t* buffer, std::size_t capacity, std::chrono::microseconds timeout);
 
-  /// Discards unread input and unsent output.
+  /// Discards unread input (a late reply of an earlier transaction). Never the output: bytes
+  /// written and not yet on the wire are instructions that must go out, such as a goal Sync
+  /// Write, which has no reply, followed at once by the next transaction.
   void Flush();
   void Close();
 
