@@ -1,5 +1,6 @@
 add_subdirectory(config)
 add_subdirectory(telemetry)
+add_subdirectory(security)
 add_subdirectory(transport)
 add_subdirectory(process)
 add_subdirectory(app)

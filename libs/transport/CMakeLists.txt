@@ -2,7 +2,8 @@ tentacle_cc_library(NAME transport
   SRCS src/qos_table.cc src/qos_convert.cc src/health_translate.cc src/participant.cc
        src/node.cc src/endpoint_monitor.cc src/writer_core.cc src/reader_core.cc
        src/health_reporter.cc src/raw_endpoints.cc
-  DEPS tentacle::msgs tentacle::telemetry fastrtps spdlog::spdlog Threads::Threads)
+  DEPS tentacle::msgs tentacle::telemetry fastrtps spdlog::spdlog Threads::Threads
+  PRIVATE_DEPS tentacle::security)
 
 tentacle_cc_test(NAME qos_table_test SRCS test/qos_table_test.cc DEPS tentacle::transport
   LABELS unit)

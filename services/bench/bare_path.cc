@@ -40,6 +40,8 @@ class BareParticipant {
     // profile), so both paths always run on identical transports.
     transport::ApplyTransport(qos, config.transport);
     qos.name(config.name);
+    // The secured variant: the same builtin plugins and files a secured Node uses.
+    if (config.secured) transport::ApplySecurity(qos, {config.security_dir, kBenchIdentity});
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(config.domain), qos);
     if (participant_ == nullptr) {
       throw BenchError("bare: cannot create a participant on domain " +
@@ -79,13 +81,15 @@ class BareParticipant {
 class BareSubscriber final : public SubscriberPath, private dds::DataReaderListener {
  public:
   BareSubscriber(const Config& config, Collector* collector)
-      : collector_(collector), bare_(config, kBareTopic) {
+      : collector_(collector), bare_(config, TopicOf(kBarePath, config)) {
     subscriber_ = bare_.participant()->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
     if (subscriber_ == nullptr) throw BenchError("bare: cannot create a subscriber");
     // Same listener mask as the library's readers, so both take samples on the same thread.
     reader_ = subscriber_->create_datareader(
-        bare_.topic(), transport::ToReaderQos(BenchQos(kBareTopic)), this, dds::StatusMask::all());
-    if (reader_ == nullptr) throw BenchError("bare: cannot create a reader on " + kBareTopic);
+        bare_.topic(), transport::ToReaderQos(BenchQos(TopicOf(kBarePath, config))), this,
+        dds::StatusMask::all());
+    if (reader_ == nullptr)
+      throw BenchError("bare: cannot create a reader on " + TopicOf(kBarePath, config));
   }
   ~BareSubscriber() override {
     // Before the listener (this object) goes away; the participant deletes the rest.
@@ -121,14 +125,16 @@ class BareSubscriber final : public SubscriberPath, private dds::DataReaderListe
 class BarePublisher final : public PublisherPath, private dds::DataWriterListener {
  public:
   explicit BarePublisher(const Config& config)
-      : source_id_(config.name), bare_(config, kBareTopic) {
+      : source_id_(config.name), bare_(config, TopicOf(kBarePath, config)) {
     publisher_ = bare_.participant()->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     if (publisher_ == nullptr) throw BenchError("bare: cannot create a publisher");
     // A listener is mandatory: 2.9.1 calls the writer's own listener on an offered-deadline miss
     // whatever the mask says, and the raw-EMG QoS has a 2 ms deadline.
     writer_ = publisher_->create_datawriter(
-        bare_.topic(), transport::ToWriterQos(BenchQos(kBareTopic)), this, dds::StatusMask::all());
-    if (writer_ == nullptr) throw BenchError("bare: cannot create a writer on " + kBareTopic);
+        bare_.topic(), transport::ToWriterQos(BenchQos(TopicOf(kBarePath, config))), this,
+        dds::StatusMask::all());
+    if (writer_ == nullptr)
+      throw BenchError("bare: cannot create a writer on " + TopicOf(kBarePath, config));
   }
   ~BarePublisher() override {
     writer_->set_listener(nullptr);

@@ -26,6 +26,12 @@ inline const std::string kLibraryTopic = "tentacle/bench/library";
 inline const std::string kBareTopic = "tentacle/bench/bare";
 inline const std::string kLibraryPath = "library";
 inline const std::string kBarePath = "bare";
+// With --security DIR every path is measured a second time on secured participants (DDS
+// Security: authenticated, access-controlled, encrypted), on a topic of its own:
+// "library+security".
+inline const std::string kSecuredSuffix = "+security";
+// The identity the secured paths use in that folder (a shipped grant: tentacle/bench/*).
+inline const std::string kBenchIdentity = "bench-transport";
 
 constexpr std::chrono::milliseconds kWarmUp{200};
 // Alternating schedule: each path publishes for kSlice, then rests while the other one does.
@@ -56,6 +62,8 @@ struct Config {
   std::string profiles_file;
   double rate_hz = 1000.0;
   double duration_s = 10.0;
+  std::string security_dir;  ///< the secured paths' folder ("": none measured)
+  bool secured = false;      ///< this path's participants are secured
 
   std::uint32_t samples() const {
     return static_cast<std::uint32_t>(std::llround(rate_hz * duration_s));

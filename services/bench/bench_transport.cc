@@ -17,6 +17,8 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -37,7 +39,9 @@ int Main(int argc, char** argv) {
       "transport library and through the bare Fast DDS API with identical QoS and transports,\n"
       "and prints one JSON line on stdout (logs go to stderr). The alternating schedule gives\n"
       "both paths the same machine load; sequential runs each path continuously, one after the\n"
-      "other. --qos-profiles only affects the library path. Exit codes: 0 ok, 1 error or\n"
+      "other. --qos-profiles only affects the library path. --security DIR measures every path\n"
+      "a second time on secured participants (identity bench-transport of that folder).\n"
+      "Exit codes: 0 ok, 1 error or\n"
       "subscriber failure, 2 bad flags, 3 samples lost, 4 --check: library p50 above 1.10 x\n"
       "bare p50.");
   std::string role = "publisher";
@@ -77,7 +81,19 @@ int Main(int argc, char** argv) {
     spdlog::error("--schedule '{}' is not sequential or alternating", schedule);
     return kBadFlags;
   }
-  if (check && paths.size() != 2) {
+  // --security DIR (or TENTACLE_SECURITY): each path again on secured participants. The
+  // unsecured paths must stay unsecured, so the environment's folder is taken here and removed.
+  std::string security_dir = app.NodeOptions().security_dir;
+  if (const char* env = std::getenv("TENTACLE_SECURITY"); security_dir.empty() && env != nullptr) {
+    security_dir = env;
+  }
+  unsetenv("TENTACLE_SECURITY");
+  unsetenv("TENTACLE_SECURITY_IDENTITY");
+  if (!security_dir.empty() && role == "publisher") {
+    const std::size_t plain = paths.size();
+    for (std::size_t i = 0; i < plain; ++i) paths.push_back(paths[i] + kSecuredSuffix);
+  }
+  if (check && mode != "both") {
     spdlog::error("--check compares both paths: it needs --mode both");
     return kBadFlags;
   }
@@ -97,6 +113,8 @@ int Main(int argc, char** argv) {
   config.profiles_file = node_options.profiles_file;
   config.rate_hz = rate_hz;
   config.duration_s = duration_s;
+  config.security_dir =
+      security_dir.empty() ? "" : std::filesystem::absolute(security_dir).string();
   // Resolved once here, as a Node resolves them, so both processes and both paths use the same
   // domain and transports.
   try {

@@ -11,10 +11,10 @@ namespace tentacle::bench {
 
 namespace {
 
-transport::EndpointOptions LibraryEndpoint() {
+transport::EndpointOptions LibraryEndpoint(const Config& config) {
   transport::EndpointOptions options;
   options.use_table = false;
-  options.qos = BenchQos(kLibraryTopic);
+  options.qos = BenchQos(TopicOf(kLibraryPath, config));
   return options;
 }
 
@@ -24,6 +24,10 @@ transport::NodeOptions LibraryNode(const Config& config) {
   options.domain_id = config.domain;
   options.transport = std::string(transport::TransportName(config.transport));
   options.profiles_file = config.profiles_file;
+  if (config.secured) {
+    options.security_dir = config.security_dir;
+    options.security_identity = kBenchIdentity;
+  }
   return options;
 }
 
@@ -35,13 +39,13 @@ class LibrarySubscriber final : public SubscriberPath {
       : collector_(collector),
         node_(LibraryNode(config)),
         reader_(node_.CreateReader<EmgFrame>(
-            kLibraryTopic,
+            TopicOf(kLibraryPath, config),
             [this](const EmgFrame& frame, const transport::ReceiveInfo& info) {
               const std::int64_t now = transport::RealtimeNs();
               collector_->Add(frame.board_sequence(), frame.header().source_time_ns(), now);
               if (frame.board_sequence() != 0) reported_lost_ += info.lost_before;
             },
-            LibraryEndpoint())) {}
+            LibraryEndpoint(config))) {}
 
   bool matched() const override { return reader_->matched() > 0; }
   // The library's own loss count, to cross-check it against ours.
@@ -58,7 +62,8 @@ class LibraryPublisher final : public PublisherPath {
  public:
   explicit LibraryPublisher(const Config& config)
       : node_(LibraryNode(config)),
-        writer_(node_.CreateWriter<EmgFrame>(kLibraryTopic, LibraryEndpoint())) {}
+        writer_(
+            node_.CreateWriter<EmgFrame>(TopicOf(kLibraryPath, config), LibraryEndpoint(config))) {}
 
   bool matched() const override { return writer_->matched() > 0; }
   bool Write(EmgFrame& frame) override { return writer_->Write(frame); }

@@ -22,16 +22,41 @@ EmgFrame MakeFrame(const Config& config) {
   return frame;
 }
 
+namespace {
+
+// "library" or "bare", and whether `path` is its secured variant.
+std::string BaseOf(const std::string& path, const Config& config, Config* path_config) {
+  *path_config = config;
+  path_config->secured = false;
+  std::string base = path;
+  if (base.size() > kSecuredSuffix.size() &&
+      base.compare(base.size() - kSecuredSuffix.size(), kSecuredSuffix.size(), kSecuredSuffix) ==
+          0) {
+    base.resize(base.size() - kSecuredSuffix.size());
+    if (config.security_dir.empty()) throw BenchError(path + ": no --security folder");
+    path_config->secured = true;
+  }
+  if (base != kLibraryPath && base != kBarePath) throw BenchError("unknown path '" + path + "'");
+  return base;
+}
+
+}  // namespace
+
+std::string TopicOf(const std::string& base, const Config& config) {
+  return (base == kLibraryPath ? kLibraryTopic : kBareTopic) + (config.secured ? "_secured" : "");
+}
+
 std::unique_ptr<SubscriberPath> MakeSubscriber(const std::string& path, const Config& config,
                                                Collector* collector) {
-  if (path == kLibraryPath) return MakeLibrarySubscriber(config, collector);
-  if (path == kBarePath) return MakeBareSubscriber(config, collector);
-  throw BenchError("unknown path '" + path + "'");
+  Config c;
+  if (BaseOf(path, config, &c) == kLibraryPath) return MakeLibrarySubscriber(c, collector);
+  return MakeBareSubscriber(c, collector);
 }
 
 std::unique_ptr<PublisherPath> MakePublisher(const std::string& path, const Config& config) {
-  if (path == kLibraryPath) return MakeLibraryPublisher(config);
-  return MakeBarePublisher(config);
+  Config c;
+  if (BaseOf(path, config, &c) == kLibraryPath) return MakeLibraryPublisher(c);
+  return MakeBarePublisher(c);
 }
 
 }  // namespace tentacle::bench

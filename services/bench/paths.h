@@ -29,6 +29,8 @@ class PublisherPath {
   virtual bool Write(EmgFrame& frame) = 0;
 };
 
+/// The topic of path `base` (kLibraryPath or kBarePath) under `config` (secured or not).
+std::string TopicOf(const std::string& base, const Config& config);
 /// The sample both paths publish.
 EmgFrame MakeFrame(const Config& config);
 

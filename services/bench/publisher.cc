@@ -77,6 +77,7 @@ std::vector<std::string> SubscriberArgs(const Config& config) {
   add("--duration-s", std::to_string(config.duration_s));
   add("--log-level", std::string(level.data(), level.size()));
   if (!config.profiles_file.empty()) add("--qos-profiles", config.profiles_file);
+  if (!config.security_dir.empty()) add("--security", config.security_dir);
   return args;
 }
 
@@ -154,6 +155,15 @@ int RunPublisher(const Config& config, const std::vector<std::string>& paths, bo
   report["duration_s"] = config.duration_s;
   report["transport"] = std::string(transport::TransportName(config.transport));
   report["schedule"] = alternating ? "alternating" : "sequential";
+  // The cost of DDS Security: each secured path's p50 over its unsecured one.
+  for (const std::string& base : {kLibraryPath, kBarePath}) {
+    const std::string secured = base + kSecuredSuffix;
+    if (HasLatency(report, base) && HasLatency(report, secured) &&
+        report[base]["p50_us"].get<double>() > 0) {
+      report["security_p50_ratio"][base] = Round(
+          report[secured]["p50_us"].get<double>() / report[base]["p50_us"].get<double>(), 1000.0);
+    }
+  }
   report["p50_ratio"] = nullptr;
   if (HasLatency(report, kLibraryPath) && HasLatency(report, kBarePath) &&
       report[kBarePath]["p50_us"].get<double>() > 0) {

@@ -78,6 +78,7 @@ struct PublisherStream {
   std::unique_ptr<PublisherPath> publisher;
   std::uint32_t sent = 0;
   std::uint64_t refused = 0;
+  double match_ms = 0.0;  // participant made -> its writer matched (DDS Security's handshake)
 };
 
 }  // namespace
@@ -86,17 +87,22 @@ json RunRound(const std::vector<std::string>& round, std::chrono::nanoseconds sl
               const Config& config, ChildProcess& child, const tentacle::app::App& app) {
   SendOrThrow(child, {{"cmd", "start"}, {"paths", round}});
   std::vector<PublisherStream> streams;
+  const auto made = Clock::now();
   for (const auto& path : round) streams.push_back({path, MakePublisher(path, config)});
   // Reliable volatile delivery starts once both sides know each other.
   const auto match_deadline = Clock::now() + kMatchTimeout;
   AwaitEvent(child, "matched", match_deadline, app);
-  for (const auto& stream : streams) {
+  for (auto& stream : streams) {
     while (!stream.publisher->matched()) {
       if (Clock::now() >= match_deadline) {
         throw BenchError(stream.path + ": the writer did not match the reader");
       }
       if (app.WaitFor(std::chrono::milliseconds(5))) throw BenchError("interrupted");
     }
+    // The start-up of a path (discovery, and with security the authentication handshake),
+    // reported apart from its latency: it delays only the start.
+    stream.match_ms =
+        Round(std::chrono::duration<double, std::milli>(Clock::now() - made).count(), 10.0);
   }
   const std::uint32_t samples = config.samples();
   auto samples_in = [&config](std::chrono::nanoseconds span) {
@@ -154,6 +160,7 @@ json RunRound(const std::vector<std::string>& round, std::chrono::nanoseconds sl
   for (const auto& stream : streams) {
     json result = reply.at("results").at(stream.path);
     result["sent"] = stream.sent;
+    result["match_ms"] = stream.match_ms;
     if (stream.refused > 0) {
       spdlog::warn("{}: DDS refused {} writes", stream.path, stream.refused);
       result["write_refused"] = stream.refused;

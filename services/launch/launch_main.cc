@@ -87,6 +87,11 @@ int main(int argc, char** argv) {
     }
     fs::create_directories(run_dir);
     const auto options = app.NodeOptions();
+    // --security DIR: every service secured with that folder (it reaches them as
+    // TENTACLE_SECURITY, before any manifest's `security`).
+    if (!options.security_dir.empty()) {
+      setenv("TENTACLE_SECURITY", fs::absolute(options.security_dir).string().c_str(), 1);
+    }
     const char* env_domain = std::getenv("TENTACLE_DOMAIN");
     const std::string domain = options.domain_id >= 0  ? std::to_string(options.domain_id)
                                : env_domain != nullptr ? env_domain

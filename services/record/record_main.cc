@@ -32,7 +32,7 @@ struct RecordOptions {
   std::string recover;
   int queue_mb = 64;
   int flush_ms = 1000;
-  int batch_ms = 20;
+  int batch_ms = -1;  // -1: 20 ms, or 0 on a secured domain
 };
 
 // The catalog's topics, all or those of --topics; "" or the first unknown one in `problem`.
@@ -63,7 +63,9 @@ std::string CheckOptions(const RecordOptions& o) {
   if (o.flush_ms < 10 || o.flush_ms > 1000) {
     return "--flush-ms: 10..1000 (a killed recorder loses at most this much)";
   }
-  if (o.batch_ms < 0 || o.batch_ms > 100) return "--batch-ms: 0..100 (0: a sample at a time)";
+  if (o.batch_ms < -1 || o.batch_ms > 100) {
+    return "--batch-ms: 0..100 (0: a sample at a time; default 20, 0 when secured)";
+  }
   std::string problem;
   SelectTopics(o.topics, &problem);
   return problem;
@@ -181,7 +183,9 @@ int main(int argc, char** argv) {
   f.AddInt("queue-mb", "MiB of samples held for a slow disk before any is dropped", &o.queue_mb);
   f.AddInt("flush-ms", "a chunk is written and flushed at least this often, ms", &o.flush_ms);
   f.AddInt("batch-ms",
-           "the receive thread takes deliveries in batches this far apart, ms (0: one at a time)",
+           "the receive thread takes deliveries in batches this far apart, ms (0: one at a time; "
+           "default 20, and 0 under DDS Security, where a batch's backlog overflows before it is "
+           "taken)",
            &o.batch_ms);
   f.AddString("recover",
               "complete FILE, cut short by a killed recorder, into --output (default "
@@ -230,7 +234,8 @@ int main(int argc, char** argv) {
   options.queue_bytes = static_cast<std::size_t>(o.queue_mb) << 20;
   options.flush_period = std::chrono::milliseconds(o.flush_ms);
   return tentacle::app::RunWithNode(app, [&](transport::Node& node) {
-    RecordService service(app, node, std::move(topics), std::move(options), o.batch_ms);
+    const int batch_ms = o.batch_ms >= 0 ? o.batch_ms : node.secured() ? 0 : 20;
+    RecordService service(app, node, std::move(topics), std::move(options), batch_ms);
     return service.Run();
   });
 }

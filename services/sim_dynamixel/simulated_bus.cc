@@ -12,6 +12,7 @@
 #include <array>
 #include <cerrno>
 #include <cinttypes>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -92,6 +93,7 @@ class SimulatedBus::Impl {
         if (::read(signal_fd, &info, sizeof(info)) > 0) {
           spdlog::info("signal {}: stopping", info.ssi_signo);
         }
+        PrintStopped();
         return;
       }
       if (ready > 0 && (fds[0].revents & POLLIN) != 0) ReadHost(NowNs());
@@ -99,6 +101,30 @@ class SimulatedBus::Impl {
   }
 
  private:
+  // On SIGINT/SIGTERM, one JSON line of what each motor did since the start.
+  void PrintStopped() {
+    std::printf("{\"event\":\"stopped\",\"motors\":[");
+    for (std::size_t i = 0; i < servos_.size(); ++i) {
+      std::printf(
+          "%s{\"id\":%u,\"position_deg\":%.2f,\"max_travel_deg\":%.2f,"
+          "\"max_goal_rad_s\":%.3f}",
+          i == 0 ? "" : ",", servos_[i].id(),
+          plant_.motor(static_cast<int>(i)).position_rad * 180.0 / M_PI, moved_[i].max_travel_deg,
+          moved_[i].max_goal_rad_s);
+    }
+    std::printf("],\"garbage_bytes\":%" PRIu64 ",\"bad_crc_frames\":%" PRIu64
+                ",\"replies_dropped\":%" PRIu64 ",\"t_ns\":%" PRId64 "}\n",
+                static_cast<std::uint64_t>(reader_.garbage_bytes()),
+                static_cast<std::uint64_t>(reader_.bad_crc_frames()), dropped_,
+                start_ns_ + sim_ns_);
+    std::fflush(stdout);
+  }
+
+  struct Moved {
+    bool started = false;
+    double start_deg = 0.0, max_travel_deg = 0.0, max_goal_rad_s = 0.0;
+  };
+
   struct Pending {
     std::int64_t due_ns = 0;
     dynamixel::PacketBuffer packet;
@@ -130,6 +156,16 @@ class SimulatedBus::Impl {
     sim_ns_ += kStepNs;
     const std::int64_t t_ns = start_ns_ + sim_ns_;
     for (std::size_t i = 0; i < servos_.size(); ++i) {
+      // What the motors did, for the stopped event: the farthest from where they started and the
+      // fastest goal they were driven at.
+      const double deg = plant_.motor(static_cast<int>(i)).position_rad * 180.0 / M_PI;
+      if (!moved_[i].started) moved_[i] = {true, deg, 0.0, 0.0};
+      moved_[i].max_travel_deg =
+          std::max(moved_[i].max_travel_deg, std::abs(deg - moved_[i].start_deg));
+      if (inputs[i].torque_enabled) {
+        moved_[i].max_goal_rad_s =
+            std::max(moved_[i].max_goal_rad_s, std::abs(inputs[i].velocity_target_rad_s));
+      }
       servos_[i].Tick(plant_.motor(static_cast<int>(i)), plant_.supply_voltage_v(), kStepS, t_ns);
       if (servos_[i].watchdog_tripped()) {
         std::printf("{\"event\":\"watchdog\",\"id\":%u,\"t_ns\":%" PRId64 "}\n", servos_[i].id(),
@@ -247,6 +283,7 @@ class SimulatedBus::Impl {
   std::size_t queue_head_ = 0;
   std::size_t queue_count_ = 0;
   std::uint64_t dropped_ = 0;
+  std::array<Moved, 2> moved_{};
 };
 
 SimulatedBus::SimulatedBus(serial::Pty& pty, const plant::PlantParams& params, int baud,

@@ -1,1 +1,3 @@
-tentacle_cc_binary(NAME tentaclectl SRCS tentaclectl_main.cc DEPS tentacle::app tentacle::translate)
+tentacle_cc_binary(NAME tentaclectl SRCS tentaclectl_main.cc
+  DEPS tentacle::app tentacle::translate tentacle::security tentacle::security_manifest
+       tentacle::config)

@@ -2,24 +2,36 @@
 //   tentaclectl calibrate --user NAME [--method mvc|rvc] [--channel N] [--rest-s S]
 //                         [--contraction-s S] [--reference-activation A] [--yes]
 //   tentaclectl load --user NAME
+//   tentaclectl security init DIR [--manifest FILE]... [--days N]
+//   tentaclectl security add NAME --writes TOPIC,... --reads TOPIC,... [--security DIR] [--days N]
+//   tentaclectl security list [--security DIR]
 // `calibrate` guides the rest and contraction phases with prompts and a countdown, and ends with
 // the stored levels (exit 0) or the reason the calibration was rejected (exit 1). --yes skips the
-// "press Enter" prompt, for scripted sessions.
+// "press Enter" prompt, for scripted sessions. `security` makes and extends a DDS Security
+// folder (docs/security.md): no domain is joined.
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include <spdlog/spdlog.h>
 
 #include "tentacle/app/app.h"
+#include "tentacle/config/text_config.h"
+#include "tentacle/security/folder.h"
+#include "tentacle/security/manifest_grants.h"
 #include "tentacle/translate/calibration.h"
 #include "tentacle/transport/writer.h"
 
@@ -201,6 +213,101 @@ int Calibrate(tentacle::app::App& app, transport::Node& node, const std::string&
   return 130;
 }
 
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> items;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    if (end > start) items.push_back(text.substr(start, end - start));
+    start = end + 1;
+  }
+  return items;
+}
+
+std::string Date(std::time_t t) {
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char text[32];
+  std::strftime(text, sizeof(text), "%Y-%m-%d", &tm);
+  return text;
+}
+
+// tentaclectl security init|add|list; exit 0, 1 (the folder could not be made), 2 (usage).
+int Security(const std::vector<std::string>& args, const std::vector<std::string>& manifests,
+             std::string dir, int days, const std::string& writes, const std::string& reads) {
+  namespace security = tentacle::security;
+  if (dir.empty()) {
+    if (const char* env = std::getenv("TENTACLE_SECURITY"); env != nullptr) dir = env;
+  }
+  const std::string sub = args.size() > 1 ? args[1] : "";
+  if (days < 1) {
+    std::fprintf(stderr, "tentaclectl: --days must be at least 1\n");
+    return 2;
+  }
+  try {
+    if (sub == "init" && args.size() == 3) {
+      std::vector<security::Grant> grants;
+      if (manifests.empty()) grants = security::ShippedGrants();
+      for (const auto& path : manifests) {
+        tentacle::config::LaunchManifest manifest;
+        tentacle::config::LoadTextFile(path, manifest);
+        for (auto& g : security::GrantsOfManifest(manifest, path)) {
+          if (std::none_of(grants.begin(), grants.end(),
+                           [&](const auto& have) { return have.name == g.name; })) {
+            grants.push_back(std::move(g));
+          }
+        }
+      }
+      security::InitFolder(args[2], grants, days);
+      std::printf("%s: identity CA, permissions CA, governance and %zu identities:",
+                  args[2].c_str(), grants.size());
+      for (const auto& g : grants) std::printf(" %s", g.name.c_str());
+      std::printf(
+          "\nprivate/ holds the CA keys: keep it with the operator, copy the rest "
+          "(docs/security.md)\n");
+      return 0;
+    }
+    if (sub == "add" && args.size() == 3) {
+      if (dir.empty()) {
+        std::fprintf(stderr, "tentaclectl: security add: --security DIR (or TENTACLE_SECURITY)\n");
+        return 2;
+      }
+      const security::Grant grant{args[2], SplitList(writes), SplitList(reads)};
+      security::AddIdentity(dir, grant, days);
+      std::printf("%s: identity %s, writes %zu topic(s), reads %zu\n", dir.c_str(),
+                  grant.name.c_str(), grant.publish.size(), grant.subscribe.size());
+      return 0;
+    }
+    if (sub == "list" && args.size() == 2) {
+      if (dir.empty()) {
+        std::fprintf(stderr, "tentaclectl: security list: --security DIR (or TENTACLE_SECURITY)\n");
+        return 2;
+      }
+      const std::time_t now = std::time(nullptr);
+      for (const auto& name : security::IdentitiesOf(dir)) {
+        try {
+          security::ParticipantProperties(dir, name, now);
+          std::ifstream cert(dir + "/identities/" + name + "/cert.pem");
+          std::ostringstream pem;
+          pem << cert.rdbuf();
+          std::printf("%-16s ok, certificate valid until %s\n", name.c_str(),
+                      Date(security::ValidityOf(pem.str()).not_after).c_str());
+        } catch (const security::SecurityError& e) {
+          std::printf("%-16s REFUSED: %s\n", name.c_str(), e.what());
+        }
+      }
+      return 0;
+    }
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "tentaclectl: security %s: %s\n", sub.c_str(), error.what());
+    return 1;
+  }
+  std::fprintf(stderr,
+               "tentaclectl: security init DIR [--manifest FILE] | add NAME --writes ... --reads "
+               "... | list (see --help)\n");
+  return 2;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -213,7 +320,9 @@ int main(int argc, char** argv) {
   double contraction_s = 5.0;
   double reference_activation = 0.5;
   bool yes = false;
-  app.flags().AllowPositional("COMMAND", "calibrate | load", &positional);
+  app.flags().AllowPositional(
+      "COMMAND", "calibrate | load | security init DIR | security add NAME | security list",
+      &positional);
   app.flags().AddString("user", "user name of the profile", &user);
   app.flags().AddString("method", "mvc | rvc", &method);
   app.flags().AddInt("channel", "EMG channel to calibrate", &channel);
@@ -222,9 +331,27 @@ int main(int argc, char** argv) {
   app.flags().AddDouble("reference-activation", "RVC: activation the reference maps to",
                         &reference_activation);
   app.flags().AddBool("yes", "do not wait for Enter before starting", &yes);
+  std::vector<std::string> manifests;
+  std::string manifest;
+  int days = 3650;
+  std::string writes, reads;
+  app.flags().AddString("manifest",
+                        "security init: the identities of this launch manifest's services "
+                        "(comma-separated files; default: every shipped process)",
+                        &manifest);
+  app.flags().AddInt("days", "security init/add: validity of certificates and grants, days", &days);
+  app.flags().AddString("writes", "security add: topics the identity may write, comma-separated",
+                        &writes);
+  app.flags().AddString("reads", "security add: topics the identity may read, comma-separated",
+                        &reads);
   if (auto code = app.Parse(argc, argv)) return *code;
+  if (!positional.empty() && positional[0] == "security") {
+    manifests = SplitList(manifest);
+    return Security(positional, manifests, app.NodeOptions().security_dir, days, writes, reads);
+  }
   if (positional.size() != 1 || (positional[0] != "calibrate" && positional[0] != "load")) {
-    std::fprintf(stderr, "tentaclectl: give one command: calibrate or load (see --help)\n");
+    std::fprintf(stderr,
+                 "tentaclectl: give one command: calibrate, load or security (see --help)\n");
     return 2;
   }
   if (user.empty()) {

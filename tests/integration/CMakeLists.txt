@@ -56,7 +56,8 @@ tentacle_cc_test(NAME three_host_netns_test SRCS three_host_netns_test.cc
   DEPS tentacle::test_support nlohmann_json::nlohmann_json LABELS multiprocess TIMEOUT 200
   RESOURCE_LOCK rig)
 set_tests_properties(three_host_netns_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
-add_dependencies(three_host_netns_test ${TENTACLE_RIG_EXECUTABLES})
+add_dependencies(three_host_netns_test ${TENTACLE_RIG_EXECUTABLES} tentaclectl
+  tentacle-test-intruder)
 
 # The contact-detection experiment: 20 seeded runs of the whole rig.
 tentacle_cc_test(NAME detection_trials_test SRCS detection_trials_test.cc

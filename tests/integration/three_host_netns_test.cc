@@ -9,10 +9,18 @@
 // desktop must then report the missed deadlines and the lost liveliness of sensing, and the
 // motors must stop within one command deadline and stay stopped.
 //
+// The rig runs secured, as deploy/three-host does by default (docs/security.md): a folder of
+// `tentaclectl security init` is given to every host as SECURITY. During the calibration, with
+// the motors at rest, an unauthenticated participant on the band's network (the attacker of
+// tests/security, with the band's own network profile) publishes coil commands for 4 s: it must
+// discover no Tentacle topic and match no reader, and the motor log must show the motors never
+// moved while it did.
+//
 // Needs root (CAP_NET_ADMIN) and iproute2; without them the test says why and is skipped.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -217,14 +225,20 @@ TEST(ThreeHosts, GraspAcrossNamespacesThenTheBoardLinkIsCut) {
     if (host == "desktop") args.insert(args.end(), {"--summary-json", dir + "/summary.json"});
     return in_host(host, args);
   };
-  const std::vector<std::string> env = {"SCENARIO=" + scenario};
+  const std::string security = dir + "/security";
+  {
+    ChildProcess init(BinPath("tentaclectl"),
+                      {"security", "init", security, "--manifest", manifest});
+    ASSERT_EQ(init.Wait(std::chrono::seconds(60)).value_or(-1), 0) << "security init failed";
+  }
+  const std::vector<std::string> env = {"SCENARIO=" + scenario, "SECURITY=" + security};
   ChildProcess board(ip, launch_args("board", "board.xml"), env, dir + "/board.stderr");
   ChildProcess band(ip, launch_args("band", "band.xml"), env, dir + "/band.stderr");
   ChildProcess desktop(ip, launch_args("desktop", "desktop.xml"), env, dir + "/desktop.stderr");
   MonitorStream monitor(
       ip, in_host("desktop", {BinPath("tentacle-monitor"), "--domain", kDomain, "--json",
                               "--interval-ms", "100", "--log-level", "warn", "--qos-profiles",
-                              source + "/deploy/three-host/desktop.xml"}));
+                              source + "/deploy/three-host/desktop.xml", "--security", security}));
 
   // All five services seen from the desktop, across the namespaces.
   auto all_up = monitor.WaitFor(
@@ -237,6 +251,30 @@ TEST(ThreeHosts, GraspAcrossNamespacesThenTheBoardLinkIsCut) {
       },
       milliseconds(40000));
   ASSERT_TRUE(all_up.has_value()) << "the desktop never saw the services of all three hosts";
+
+  // The stranger on the band's network, during the calibration (the motors at rest).
+  constexpr double kIntruderFromS = 0.5, kIntruderForS = 4.0;
+  while (RealtimeNs() < t0_ns + static_cast<std::int64_t>(kIntruderFromS * 1e9)) {
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  nlohmann::json intruder;
+  {
+    ChildProcess stranger(ip,
+                          in_host("band", {BinPath("tentacle-test-intruder"), "--domain", kDomain,
+                                           "--qos-profiles", source + "/deploy/three-host/band.xml",
+                                           "--seconds", std::to_string(kIntruderForS)}),
+                          {}, dir + "/intruder.stderr");
+    const auto line = stranger.WaitForLine(
+        [](const std::string& l) { return l.rfind("{", 0) == 0; }, milliseconds(30000));
+    ASSERT_TRUE(line.has_value()) << "the intruder gave no report";
+    intruder = nlohmann::json::parse(*line);
+  }
+  std::printf("intruder on the band's network: %s\n", intruder.dump().c_str());
+  EXPECT_EQ(intruder["writer"], true) << "the attack did not even start";
+  EXPECT_EQ(intruder["matched_readers"], 0);
+  for (const auto& topic : intruder["topics"]) {
+    EXPECT_EQ(topic.get<std::string>().find("tentacle/"), std::string::npos) << topic;
+  }
 
   // Just before the cut: sensing's envelope reaches control on the desktop (the newest report,
   // at most one report period old).
@@ -317,6 +355,22 @@ TEST(ThreeHosts, GraspAcrossNamespacesThenTheBoardLinkIsCut) {
   ASSERT_TRUE(last_before.has_value());
   EXPECT_GT(last_before->velocity, 0.0) << "the tentacle was not coiling when the link was cut";
   ASSERT_TRUE(first_stop.has_value()) << "the motors never stopped after the cut";
+  // While the intruder published its coil commands the motors stayed at rest.
+  int rows_under_attack = 0;
+  double turned_under_attack = 0.0;
+  std::optional<double> attack_start_deg;
+  for (const auto& row : rows) {
+    if (row.t_s < kIntruderFromS || row.t_s > kIntruderFromS + kIntruderForS) continue;
+    ++rows_under_attack;
+    if (!attack_start_deg) attack_start_deg = row.rotation_deg;
+    turned_under_attack =
+        std::max(turned_under_attack, std::abs(row.rotation_deg - *attack_start_deg));
+    EXPECT_EQ(row.velocity, 0.0) << "moving at " << row.t_s << " s, under the intruder's commands";
+  }
+  EXPECT_GT(rows_under_attack, 100) << "no motor log while the intruder published";
+  EXPECT_LT(turned_under_attack, 1.0);
+  std::printf("motors under the intruder's commands: %d samples, turned %.2f deg at most\n",
+              rows_under_attack, turned_under_attack);
   const double stop_after_ms = (first_stop->t_s - cut_s) * 1000.0;
   std::printf("motors: %.3f rad/s at the cut, goal zero %.1f ms after it (stop reason %d)\n",
               last_before->velocity, stop_after_ms, first_stop->stop_reason);

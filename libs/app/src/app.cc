@@ -15,6 +15,14 @@ App::App(std::string program, std::string summary)
   flags().AddString("qos-profiles",
                     "Fast DDS XML profiles (default: $FASTRTPS_DEFAULT_PROFILES_FILE)", &profiles_);
   flags().AddString("config", "configuration file (Protobuf text format)", &config_);
+  flags().AddString("security",
+                    "DDS Security folder (tentaclectl security init; default: "
+                    "$TENTACLE_SECURITY, else unsecured)",
+                    &security_dir_);
+  flags().AddString("identity",
+                    "identity in the security folder (default: $TENTACLE_SECURITY_IDENTITY, else "
+                    "the process name)",
+                    &security_identity_);
 }
 
 App::~App() = default;
@@ -33,6 +41,8 @@ transport::NodeOptions App::NodeOptions() const {
   options.transport = transport_;
   options.profiles_file = profiles_;
   options.publish_health = publish_health_;
+  options.security_dir = security_dir_;
+  options.security_identity = security_identity_;
   return options;
 }
 

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <optional>
@@ -132,6 +133,17 @@ std::vector<ServiceSpec> ResolveServices(const config::LaunchManifest& manifest,
         throw std::invalid_argument(label + ": env entry '" + env + "' is not NAME=value");
       }
       spec.env.push_back(Expand(env, variables));
+    }
+    if (!manifest.security().empty()) {
+      const char* given = std::getenv("TENTACLE_SECURITY");
+      std::string dir = Expand(manifest.security(), variables);
+      if ((given == nullptr || *given == '\0') && !dir.empty()) {
+        const auto at = variables.find("MANIFEST_DIR");
+        if (std::filesystem::path(dir).is_relative() && at != variables.end()) {
+          dir = (std::filesystem::path(at->second) / dir).lexically_normal().string();
+        }
+        spec.env.push_back("TENTACLE_SECURITY=" + dir);
+      }
     }
     if (!(entry.has_realtime() ? entry.realtime() : manifest.realtime())) {
       spec.env.push_back("TENTACLE_REALTIME=off");

@@ -172,14 +172,23 @@ Node::Node(NodeOptions options) : name_(std::move(options.name)) {
   LoadProfiles(options.profiles_file);
 
   bool transport_from_profile = false;
-  const dds::DomainParticipantQos pqos =
-      NodeParticipantQos(name_, transport_, &transport_from_profile);
+  dds::DomainParticipantQos pqos = NodeParticipantQos(name_, transport_, &transport_from_profile);
+  const SecuritySettings security =
+      ResolveSecurity(options.security_dir, options.security_identity, name_);
+  secured_ = !security.dir.empty();
+  if (secured_) ApplySecurity(pqos, security);
   impl_ = std::make_shared<Impl>();
-  impl_->data_sharing = !transport_from_profile &&
+  // Fast DDS delivers secured topics through the transports only (no data sharing).
+  impl_->data_sharing = !transport_from_profile && !secured_ &&
                         (transport_ == TransportKind::kLocal || transport_ == TransportKind::kShm);
   impl_->participant = dds::DomainParticipantFactory::get_instance()->create_participant(
       static_cast<dds::DomainId_t>(domain_id_), pqos);
   if (impl_->participant == nullptr) {
+    if (secured_) {
+      throw TransportError("DDS Security refused the participant of identity '" +
+                           security.identity + "' (" + security.dir + ") on domain " +
+                           std::to_string(domain_id_) + "; Fast DDS's log above says why");
+    }
     throw TransportError("cannot create a participant on domain " + std::to_string(domain_id_) +
                          " with transport '" + std::string(TransportName(transport_)) + "'");
   }

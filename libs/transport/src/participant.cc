@@ -3,6 +3,7 @@
 #include "tentacle/transport/participant.h"
 
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <memory>
 #include <mutex>
@@ -14,6 +15,8 @@
 #include <fastdds/dds/log/Log.hpp>
 
 #include <spdlog/spdlog.h>
+
+#include "tentacle/security/folder.h"
 
 namespace tentacle::transport {
 
@@ -198,6 +201,40 @@ dds::DomainParticipantQos NodeParticipantQos(const std::string& name, TransportK
   // Monitor, the DDS recorder) resolve our types from the wire without our IDL.
   qos.wire_protocol().builtin.typelookup_config.use_server = true;
   return qos;
+}
+
+SecuritySettings ResolveSecurity(const std::string& dir, const std::string& identity,
+                                 const std::string& node_name) {
+  SecuritySettings settings;
+  settings.dir = dir;
+  if (settings.dir.empty()) {
+    if (const char* env = std::getenv("TENTACLE_SECURITY"); env != nullptr) settings.dir = env;
+  }
+  settings.identity = identity;
+  if (settings.identity.empty()) {
+    if (const char* env = std::getenv("TENTACLE_SECURITY_IDENTITY"); env != nullptr && *env) {
+      settings.identity = env;
+    }
+  }
+  if (settings.identity.empty()) settings.identity = node_name;
+  return settings;
+}
+
+void ApplySecurity(dds::DomainParticipantQos& qos, const SecuritySettings& settings) {
+  std::vector<std::pair<std::string, std::string>> properties;
+  try {
+    properties =
+        security::ParticipantProperties(settings.dir, settings.identity, std::time(nullptr));
+  } catch (const security::SecurityError& error) {
+    throw TransportError("DDS Security: " + std::string(error.what()));
+  }
+  auto& list = qos.properties().properties();
+  for (const auto& [name, value] : properties) list.emplace_back(name, value);
+  // A participant's announcement (SPDP) is never protected, not even by a secured domain: the
+  // name would tell any stranger on the network which processes of a prosthesis run where. The
+  // process is named in its (encrypted) samples and health reports instead.
+  qos.name("");
+  spdlog::debug("DDS Security on: identity '{}' of {}", settings.identity, settings.dir);
 }
 
 }  // namespace tentacle::transport

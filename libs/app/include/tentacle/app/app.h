@@ -47,6 +47,7 @@ class App : public Cli {
   int domain_ = -1;
   std::string transport_;
   std::string profiles_;
+  std::string security_dir_, security_identity_;
   std::string config_;
   bool publish_health_ = true;
   std::string program_name_;  // name() before --name is parsed

@@ -37,6 +37,12 @@ struct NodeOptions {
   std::string profiles_file;
   bool publish_health = true;
   std::chrono::milliseconds health_period{1000};
+  /// DDS Security (docs/security.md): a folder made by `tentaclectl security init`. Empty:
+  /// TENTACLE_SECURITY from the environment, else none (an unsecured participant). Every file
+  /// is checked before the participant is made; a bad one is a TransportError naming it.
+  std::string security_dir;
+  /// The identity in that folder. Empty: TENTACLE_SECURITY_IDENTITY, else the node name.
+  std::string security_identity;
 };
 
 /// Options for one endpoint; by default the QoS comes from the table (or an XML profile named
@@ -80,6 +86,8 @@ class Node {
 
   const std::string& name() const { return name_; }
   int domain_id() const { return domain_id_; }
+  /// True when the participant runs DDS Security (NodeOptions::security_dir).
+  bool secured() const { return secured_; }
   TransportKind transport() const { return transport_; }
 
   /// A writer of `topic`; T is any IDL type with a Header (msg_traits.h lists them).
@@ -131,6 +139,7 @@ class Node {
   std::string name_;
   int domain_id_ = 0;
   TransportKind transport_ = TransportKind::kLocal;
+  bool secured_ = false;
   std::shared_ptr<Impl> impl_;
   std::unique_ptr<detail::HealthReporter> reporter_;
 };

@@ -30,4 +30,19 @@ eprosima::fastdds::dds::DomainParticipantQos NodeParticipantQos(const std::strin
                                                                 TransportKind kind,
                                                                 bool* transport_from_profile);
 
+/// DDS Security for one participant: the folder (`tentaclectl security init`) and the identity
+/// in it. An empty dir: unsecured.
+struct SecuritySettings {
+  std::string dir, identity;
+};
+/// `dir` when not empty, else TENTACLE_SECURITY; `identity` when not empty, else
+/// TENTACLE_SECURITY_IDENTITY, else `node_name`.
+SecuritySettings ResolveSecurity(const std::string& dir, const std::string& identity,
+                                 const std::string& node_name);
+/// Checks the folder's files of the identity (libs/security) and sets the builtin plugins'
+/// properties on `qos`. Throws TransportError naming the file that is missing, unreadable,
+/// expired or mismatched: a secured participant is never silently an unsecured one.
+void ApplySecurity(eprosima::fastdds::dds::DomainParticipantQos& qos,
+                   const SecuritySettings& settings);
+
 }  // namespace tentacle::transport
