@@ -3,8 +3,8 @@
 # grasp (domain 72) with N dashboard pages open in Debian's headless chromium
 # (tests/integration/dashboard_check.cjs, each its own browser) for the grasp's 40 s, samples
 # tentacle-web's CPU from /proc over the pages' window, and prints one JSON line per run:
-#   {"pages":N,"run":R,"web_cpu_percent_of_a_core":…,"window_s":…,"updates_per_s":[…],
-#    "page_ms_per_frame":[…],"deadline_misses_steady_state":…,"samples_lost":…,
+#   {"pages":N,"run":R,"web_cpu_percent_of_a_core":…,"window_s":…,"frames_per_s":[…],
+#    "redraws_per_s":[…],"page_ms_per_redraw":[…],"deadline_misses_steady_state":…,"samples_lost":…,
 #    "contact_detected":…}
 # The rig's own figures come from its summary (steady-state misses and losses of every stream).
 #   bash deploy/bench-web.sh [--pages "0 2"] [--runs 1] [--seconds 25] [--out DIR]
@@ -54,7 +54,7 @@ for pages in $pages_list; do
     checks=()
     for p in $(seq 1 "$pages"); do
       NODE_PATH=$modules timeout $((seconds + 60)) node tests/integration/dashboard_check.cjs \
-        --url "$url" --seconds "$seconds" --min-rate 0 >"$dir/page$p.json" 2>&1 &
+        --url "$url" --seconds "$seconds" --min-rate 0 --min-redraws 0 >"$dir/page$p.json" 2>&1 &
       checks+=($!)
     done
     sleep 3  # the pages connect and the rig starts streaming
@@ -68,18 +68,20 @@ import json, sys, glob
 d, pages, run, c0, c1, t0, t1, tick = sys.argv[1:]
 s = json.load(open(d + "/summary.json"))
 window = float(t1) - float(t0)
-rates, costs = [], []
+rates, frames, costs = [], [], []
 for f in sorted(glob.glob(d + "/page*.json")):
     try:
         r = json.loads(open(f).read().strip().splitlines()[-1])
         rates.append(round(r.get("updates_per_s", 0), 1))
+        frames.append(round(r.get("frames_per_s", 0), 1))
         costs.append(round(r.get("page_ms_per_frame", 0), 1))
     except Exception as e:
         rates.append(str(e))
 print(json.dumps({
     "pages": int(pages), "run": int(run),
     "web_cpu_percent_of_a_core": round(100.0 * (float(c1) - float(c0)) / float(tick) / window, 1),
-    "window_s": round(window, 1), "updates_per_s": rates, "page_ms_per_frame": costs,
+    "window_s": round(window, 1), "frames_per_s": frames, "redraws_per_s": rates,
+    "page_ms_per_redraw": costs,
     "deadline_misses_steady_state": s.get("deadline_misses_steady_state"),
     "samples_lost": s.get("samples_lost"), "contact_detected": s.get("contact_detected")}))
 PY
