@@ -224,14 +224,6 @@ std::vector<std::string> SplitList(const std::string& text) {
   return items;
 }
 
-std::string Date(std::time_t t) {
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char text[32];
-  std::strftime(text, sizeof(text), "%Y-%m-%d", &tm);
-  return text;
-}
-
 // tentaclectl security init|add|list; exit 0, 1 (the folder could not be made), 2 (usage).
 int Security(const std::vector<std::string>& args, const std::vector<std::string>& manifests,
              std::string dir, int days, const std::string& writes, const std::string& reads) {
@@ -290,8 +282,8 @@ int Security(const std::vector<std::string>& args, const std::vector<std::string
           std::ifstream cert(dir + "/identities/" + name + "/cert.pem");
           std::ostringstream pem;
           pem << cert.rdbuf();
-          std::printf("%-16s ok, certificate valid until %s\n", name.c_str(),
-                      Date(security::ValidityOf(pem.str()).not_after).c_str());
+          std::printf("%-16s ok, certificate valid until %s UTC\n", name.c_str(),
+                      security::IsoUtc(security::ValidityOf(pem.str()).not_after).c_str());
         } catch (const security::SecurityError& e) {
           std::printf("%-16s REFUSED: %s\n", name.c_str(), e.what());
         }

@@ -89,8 +89,9 @@ void DashboardFeed::Loop() {
         const std::int64_t board_now = clock_.BoardNowNs();
         board_.Tick(board_now);
         model_.SetHealth(board_.ToJson(domain_, board_now));
-        // Every 500 ms: the reports come at 1 Hz, and a process lost is GONE within the lease.
-        next_health = now + std::chrono::milliseconds(500);
+        // Every 250 ms: a process lost turns GONE on the page within a second, its lease (500 ms)
+        // and this period together (at 500 ms a fresh-clone CI run showed it after 1.14 s).
+        next_health = now + std::chrono::milliseconds(250);
       }
       frame = model_.TakeFrame(clock_.ModelNowS());
     }

@@ -1,5 +1,6 @@
 # DDS Security judged by what the motors did (security_attack_test.cc); the attacker is a bare Fast DDS
-# participant of its own (intruder.cc), built with the tests only.
+# participant of its own (intruder.cc), built with the tests only. Its secured participants' crypto
+# beside a whole rig's (a fresh-clone CI run) starved the secured three-host rig: the rig lock.
 if(TENTACLE_BUILD_TESTS)
   add_executable(tentacle-test-intruder intruder.cc)
   target_compile_options(tentacle-test-intruder PRIVATE ${TENTACLE_WARNINGS})
@@ -10,7 +11,7 @@ if(TENTACLE_BUILD_TESTS)
 endif()
 tentacle_cc_test(NAME security_attack_test SRCS security_attack_test.cc
   DEPS tentacle::test_support tentacle::security nlohmann_json::nlohmann_json
-  LABELS multiprocess TIMEOUT 180)
+  LABELS multiprocess TIMEOUT 180 RESOURCE_LOCK rig)
 if(TARGET security_attack_test)
   add_dependencies(security_attack_test tentacle-test-intruder tentaclectl tentacle-sim-dynamixel
     tentacle-actuation tentacle-monitor)

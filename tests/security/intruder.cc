@@ -26,6 +26,7 @@
 
 #include "controlPubSubTypes.h"
 #include "tentacle/app/cli.h"
+#include "tentacle/transport/clock.h"
 #include "tentacle/transport/participant.h"
 #include "tentacle/transport/qos_convert.h"
 #include "tentacle/transport/qos_table.h"
@@ -65,12 +66,6 @@ class Watcher : public fdds::DomainParticipantListener {
   std::set<std::string> participants, topics;
   int matched = 0;
 };
-
-std::int64_t RealtimeNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 }  // namespace
 
@@ -158,8 +153,8 @@ int main(int argc, char** argv) {
       std::uint64_t sequence = 0;
       while (std::chrono::steady_clock::now() < end) {
         command.header().sequence_number(++sequence);
-        command.header().source_time_ns(RealtimeNs());
-        command.header().origin_time_ns(RealtimeNs());
+        command.header().source_time_ns(tentacle::transport::RealtimeNs());
+        command.header().origin_time_ns(tentacle::transport::RealtimeNs());
         writer->write(&command);
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
       }

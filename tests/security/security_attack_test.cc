@@ -215,7 +215,8 @@ TEST_F(SecuredActuation, NoStrangerMovesTheMotors) {
 
 TEST_F(SecuredActuation, ControlsOwnIdentityMovesThem) {
   StartRig("control");
-  const auto control = Intrude(IdentityFiles(rig(), "control"), 2.0);
+  // 5 s: the secured handshake alone takes over a second (more on a loaded machine).
+  const auto control = Intrude(IdentityFiles(rig(), "control"), 5.0);
   EXPECT_EQ(control["matched_readers"], 1) << control.dump();
   const auto motors = StopRig();
   ASSERT_EQ(motors["motors"].size(), 2u) << motors.dump();

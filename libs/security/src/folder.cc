@@ -103,14 +103,6 @@ std::string Escape(const std::string& text) {
   return out;
 }
 
-std::string IsoTime(std::time_t t) {
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char text[32];
-  std::strftime(text, sizeof(text), "%Y-%m-%dT%H:%M:%S", &tm);
-  return text;
-}
-
 std::string ReadFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
@@ -217,7 +209,7 @@ std::string Unescape(std::string text) {
   return text;
 }
 
-std::time_t ParseIsoTime(const std::string& text) {
+std::time_t ParseIsoUtc(const std::string& text) {
   std::tm tm{};
   std::istringstream in(text);
   in >> std::get_time(&tm, "%Y-%m-%dT%H:%M:%S");
@@ -226,6 +218,14 @@ std::time_t ParseIsoTime(const std::string& text) {
 }
 
 }  // namespace
+
+std::string IsoUtc(std::time_t t) {
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char text[32];
+  std::strftime(text, sizeof(text), "%Y-%m-%dT%H:%M:%S", &tm);
+  return text;
+}
 
 const std::vector<Grant>& ShippedGrants() {
   static const std::vector<Grant> grants = [] {
@@ -315,9 +315,9 @@ std::string PermissionsXml(const Grant& grant, const std::string& subject, std::
     << Escape(subject) << R"(</subject_name>
       <validity>
         <not_before>)"
-    << IsoTime(not_before) << R"(</not_before>
+    << IsoUtc(not_before) << R"(</not_before>
         <not_after>)"
-    << IsoTime(not_after) << R"(</not_after>
+    << IsoUtc(not_after) << R"(</not_after>
       </validity>
       <allow_rule>
         <domains><id_range><min>0</min><max>232</max></id_range></domains>
@@ -446,12 +446,12 @@ std::vector<std::pair<std::string, std::string>> ParticipantProperties(const std
     throw in(permissions_path, "grants '" + Unescape(Element(granted, "subject_name")) +
                                    "', not this identity's certificate '" + subject + "'");
   }
-  const std::time_t not_after = ParseIsoTime(Element(granted, "not_after"));
-  const std::time_t not_before = ParseIsoTime(Element(granted, "not_before"));
+  const std::time_t not_after = ParseIsoUtc(Element(granted, "not_after"));
+  const std::time_t not_before = ParseIsoUtc(Element(granted, "not_before"));
   if (not_after < 0 || not_before < 0) throw in(permissions_path, "no readable validity");
-  if (now > not_after) throw in(permissions_path, "expired on " + IsoTime(not_after) + " UTC");
+  if (now > not_after) throw in(permissions_path, "expired on " + IsoUtc(not_after) + " UTC");
   if (now < not_before) {
-    throw in(permissions_path, "not valid before " + IsoTime(not_before) + " UTC");
+    throw in(permissions_path, "not valid before " + IsoUtc(not_before) + " UTC");
   }
   const auto file = [](const fs::path& path) { return "file://" + path.string(); };
   return {

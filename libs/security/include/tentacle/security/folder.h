@@ -58,6 +58,9 @@ std::string PermissionsXml(const Grant& grant, const std::string& subject, std::
 void InitFolder(const std::string& dir, const std::vector<Grant>& grants, int days = 3650);
 /// Adds (or replaces: rotation) the identity of `grant` in an initialised folder.
 void AddIdentity(const std::string& dir, const Grant& grant, int days = 3650);
+/// `t` as the documents write it: "2036-12-22T10:04:20" (UTC).
+std::string IsoUtc(std::time_t t);
+
 /// The identities of a folder, by name.
 std::vector<std::string> IdentitiesOf(const std::string& dir);
 
