@@ -75,7 +75,9 @@ async function main() {
         if (killedAt !== null && gone === null) {
           const s = await snap();
           if (s.health[o.watch] === "gone") {
-            gone = Date.now() - killedAt;
+            // When the page drew the row GONE (its own clock, the same host's): not when this
+            // poll, delayed by a busy page, came to see it.
+            gone = (s.goneShownAt[o.watch] || Date.now()) - killedAt;
             // The row on the page itself, as the user sees it (the launcher may restart it).
             report.watched_row = await page.evaluate((name) => {
               const row = document.querySelector(`#health tr.process[data-process="${name}"]`);

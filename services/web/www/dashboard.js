@@ -16,6 +16,7 @@ const stats = {
   series: {},    // series name -> points received
   renders: 0,    // redraws of the page with new data
   health: {},    // process -> state
+  goneShownAt: {},  // process -> Date.now() when its row was first drawn GONE
   contacts: 0, errors: [],
   frameMs: 0,    // time a redraw takes, ms (moving average; uPlot's own drawing follows)
 };
@@ -309,6 +310,8 @@ function showHealth(health) {
   stats.health = {};
   for (const p of procs) {
     stats.health[p.process] = p.state;
+    if (p.state === "gone" && !stats.goneShownAt[p.process]) stats.goneShownAt[p.process] = Date.now();
+    if (p.state !== "gone") delete stats.goneShownAt[p.process];
     if (p.state === "alive") alive++;
     const eps = p.endpoints || [];
     const first = document.createElement("tr");
