@@ -53,7 +53,7 @@ add_dependencies(manifests_test tentacle-launch tentacle-session tentacle-sensin
 
 # Three hosts in three network namespaces (needs root; skipped with the reason otherwise).
 tentacle_cc_test(NAME three_host_netns_test SRCS three_host_netns_test.cc
-  DEPS tentacle::test_support nlohmann_json::nlohmann_json LABELS multiprocess TIMEOUT 200
+  DEPS tentacle::test_support nlohmann_json::nlohmann_json LABELS multiprocess TIMEOUT 320
   RESOURCE_LOCK rig)
 set_tests_properties(three_host_netns_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 add_dependencies(three_host_netns_test ${TENTACLE_RIG_EXECUTABLES} tentaclectl
