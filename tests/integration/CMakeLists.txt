@@ -51,10 +51,13 @@ add_dependencies(manifests_test tentacle-launch tentacle-session tentacle-sensin
   tentacle-sim-emg tentacle-sim-dynamixel tentacle-sim-band tentacle-demo-source
   tentacle-demo-relay tentacle-record tentacle-web)
 
-# Three hosts in three network namespaces (needs root; skipped with the reason otherwise).
+# Three hosts in three network namespaces (needs root; skipped with the reason otherwise). Alone
+# (RUN_SERIAL), as sim_rig_test: its secured run's crypto beside other tests' processes (a
+# fresh-clone CI run, the browser tests in the other lane) left the secured rig 4 042 misses and
+# an unfinished calibration; alone it passed.
 tentacle_cc_test(NAME three_host_netns_test SRCS three_host_netns_test.cc
   DEPS tentacle::test_support nlohmann_json::nlohmann_json LABELS multiprocess TIMEOUT 320
-  RESOURCE_LOCK rig)
+  RESOURCE_LOCK rig RUN_SERIAL)
 set_tests_properties(three_host_netns_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 add_dependencies(three_host_netns_test ${TENTACLE_RIG_EXECUTABLES} tentaclectl
   tentacle-test-intruder)
