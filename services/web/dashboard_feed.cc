@@ -343,7 +343,6 @@ void RecordingSource::Run() {
     if (stopping_) return;
     const std::uint64_t generation = generation_;
     const double start = std::min(PositionLocked(), std::max(0.0, duration_s_ - 1e-3));
-    run_start_s_ = start;
     lock.unlock();
     feed_->Clear();
     bool ended = false;

@@ -147,7 +147,6 @@ class RecordingSource : public FeedClock {
   double base_position_s_ = 0.0;
   std::chrono::steady_clock::time_point base_wall_{};
   std::uint64_t generation_ = 0;  // +1 per seek: the running replay stops at its next wait
-  double run_start_s_ = 0.0;      // the position the running replay started from
   std::thread thread_;
 };
 
