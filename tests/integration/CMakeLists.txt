@@ -128,3 +128,11 @@ if(TARGET web_dashboard_test)
   add_dependencies(web_dashboard_test ${TENTACLE_RIG_EXECUTABLES})
   add_dependencies(web_recording_test tentacle-web)
 endif()
+
+# A small /dev/shm holding a killed process's leftovers: UDP instead of SIGBUS (needs root for
+# its mount namespace; skipped otherwise).
+tentacle_cc_test(NAME shared_memory_room_test SRCS shared_memory_room_test.cc
+  DEPS tentacle::test_support nlohmann_json::nlohmann_json LABELS multiprocess TIMEOUT 120)
+set_tests_properties(shared_memory_room_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+add_dependencies(shared_memory_room_test tentacle-demo-source tentacle-demo-relay
+  tentacle-monitor)

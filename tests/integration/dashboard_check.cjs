@@ -29,6 +29,7 @@ function parseArgs(argv) {
     else if (a === "--watch") o.watch = next();
     else if (a === "--killed-file") o.killedFile = next();
     else if (a === "--gone-within-ms") o.goneWithinMs = Number(next());
+    else if (a === "--until-contact-s") o.untilContactS = Number(next());
     else if (a === "--recording") o.recording = true;
     else if (a === "--screenshot") o.screenshot = next();
     else if (a === "--chromium") o.chromium = next();
@@ -104,6 +105,16 @@ async function main() {
     report.points_total = b.points;
     report.health = b.health;
     report.contacts = b.contacts;
+    // The contact comes when the scenario's grasp does, which may be after the measured window
+    // (the browser's start delays the window's start, not the grasp): wait for it, up to
+    // --until-contact-s from the window's start.
+    if (o.untilContactS) {
+      while (report.contacts < 1 && Date.now() - t0 < o.untilContactS * 1000) {
+        await sleep(100);
+        report.contacts = (await snap()).contacts;
+      }
+      if (report.contacts >= 1) report.contact_seen_after_s = (Date.now() - t0) / 1000;
+    }
     report.mode = b.mode;
     if (report.updates_per_s < o.minRedraws) {
       failures.push(`${report.updates_per_s.toFixed(1)} redraws/s, fewer than ${o.minRedraws}`);

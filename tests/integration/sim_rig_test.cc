@@ -43,6 +43,7 @@
 #include "json_file.h"
 #include "process.h"
 #include "recording_check.h"
+#include "stall_witness.h"
 
 namespace tentacle::testing {
 namespace {
@@ -60,28 +61,12 @@ nlohmann::json RunRig(const std::string& scenario, const std::string& domain,
        "RECORDINGS_DIR=" + run_dir},
       run_dir + ".stderr");
   const auto hogs = StartBusyProcesses(busy_processes, 200);
-  // The stall witness: how late its 5 ms sleeps wake up, at worst, while the rig runs. Above
-  // every thread of the rig, so it sees the machine stall, not the busy processes.
-  std::atomic<bool> done{false};
-  std::atomic<std::int64_t> worst_ns{0};
-  std::thread witness([&] {
-    sched_param param{};
-    param.sched_priority = 90;
-    pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
-    auto next = std::chrono::steady_clock::now();
-    while (!done) {
-      next += std::chrono::milliseconds(5);
-      std::this_thread::sleep_until(next);
-      const auto late = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                            std::chrono::steady_clock::now() - next)
-                            .count();
-      if (late > worst_ns) worst_ns = late;
-      next = std::max(next, std::chrono::steady_clock::now());
-    }
-  });
+  // The stall witness (stall_witness.h): how late its 5 ms sleeps wake up on each CPU, at worst,
+  // while the rig runs. Above every thread of the rig, so it sees the machine stall, not the busy
+  // processes.
+  StallWitness witness;
   auto status = launch.Wait(std::chrono::seconds(150));
-  done = true;
-  witness.join();
+  witness.Stop();
   EXPECT_TRUE(status.has_value()) << "the rig did not finish in 150 s";
   auto document = ReadJsonFile(summary);
   if (!document) {
@@ -89,7 +74,9 @@ nlohmann::json RunRig(const std::string& scenario, const std::string& domain,
     return nlohmann::json::object();
   }
   nlohmann::json result = *document;
-  result["machine_stall_max_ms"] = static_cast<double>(worst_ns.load()) / 1e6;
+  result["machine_stall_max_ms"] = witness.WorstMs();
+  result["machine_stall_per_cpu_ms"] = witness.WorstPerCpuMs();
+  result["machine_steal_ms"] = witness.StealMs();
   result["run_dir"] = run_dir;
   std::printf("%s summary: %s\n", name.c_str(), result.dump().c_str());
   return result;

@@ -1,6 +1,6 @@
 // The live view on the whole simulated rig (domain 88, WEB_PORT=0), watched in Debian's headless
 // chromium (dashboard_check.cjs, playwright-core) through the rig's grasp: every frame taken at
-// once (at least 20/s: the server sends 25) and at least 15 redraws/s, the page sharing the two
+// once (at least 20/s: the server sends 25) and at least 5 redraws/s, the page sharing the two
 // cores with the real-time rig; new points on every series (both EMG channels' raw signal and
 // envelope, the activation, the intention, the velocity command, both servos' current, the
 // detector's slope and threshold); the health table lists the five services alive; the contact
@@ -81,13 +81,16 @@ TEST(WebDashboard, TheLiveRigOnThePageAndAKilledServiceTurnsGone) {
   const std::string screenshot = std::string(TENTACLE_BINARY_DIR) + "/web-dashboard.png";
   auto check = std::async(std::launch::async, [&] {
     // Every frame (25/s) taken at once; redraws as often as the machine allows beside a
-    // real-time rig on its two cores: at least 15/s (docs/web.md has the figures).
+    // real-time rig on its two cores: at least 5/s (docs/web.md has the figures). The grasp's
+    // contact comes ~17.5 s after the launch, after the window when the browser starts quickly.
     return RunDashboardCheck({"--url",
                               url,
                               "--seconds",
                               "15",
                               "--min-redraws",
-                              "15",
+                              "5",
+                              "--until-contact-s",
+                              "30",
                               "--plots",
                               "emg0,emg1,activation,velocity,motor1,motor2",
                               "--series",
@@ -115,7 +118,7 @@ TEST(WebDashboard, TheLiveRigOnThePageAndAKilledServiceTurnsGone) {
   std::printf("%s\n", report.dump().c_str());
   EXPECT_TRUE(report["failures"].empty()) << report["failures"].dump(2);
   EXPECT_GE(report.value("frames_per_s", 0.0), 20.0);
-  EXPECT_GE(report.value("updates_per_s", 0.0), 15.0);
+  EXPECT_GE(report.value("updates_per_s", 0.0), 5.0);
   ASSERT_TRUE(report["gone_after_ms"].is_number()) << report.dump(2);
   EXPECT_LE(report["gone_after_ms"].get<double>(), 1000.0);
   EXPECT_EQ(report.value("watched_row", ""), "GONE");

@@ -1,4 +1,5 @@
-add_library(tentacle_test_support STATIC process.cc monitor_stream.cc json_file.cc)
+add_library(tentacle_test_support STATIC process.cc monitor_stream.cc json_file.cc
+  stall_witness.cc)
 add_library(tentacle::test_support ALIAS tentacle_test_support)
 target_include_directories(tentacle_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(tentacle_test_support PRIVATE ${TENTACLE_WARNINGS})

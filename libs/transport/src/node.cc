@@ -172,7 +172,7 @@ Node::Node(NodeOptions options) : name_(std::move(options.name)) {
   LoadProfiles(options.profiles_file);
 
   bool transport_from_profile = false;
-  dds::DomainParticipantQos pqos = NodeParticipantQos(name_, transport_, &transport_from_profile);
+  dds::DomainParticipantQos pqos = NodeParticipantQos(name_, &transport_, &transport_from_profile);
   const SecuritySettings security =
       ResolveSecurity(options.security_dir, options.security_identity, name_);
   secured_ = !security.dir.empty();

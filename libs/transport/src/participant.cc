@@ -2,6 +2,7 @@
 // transports of each TransportKind (participant.h says why they are shared).
 #include "tentacle/transport/participant.h"
 
+#include <cstdint>
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
@@ -14,9 +15,11 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/log/Log.hpp>
 
+#include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
 
 #include "tentacle/security/folder.h"
+#include "tentacle/transport/shared_memory.h"
 
 namespace tentacle::transport {
 
@@ -137,7 +140,42 @@ void LoadProfiles(const std::string& explicit_file) {
   loaded = file;
 }
 
-void ApplyTransport(dds::DomainParticipantQos& qos, TransportKind kind) {
+namespace {
+
+// Frees the segments of dead processes in `dir`, then says whether one more participant's shared
+// memory fits with room for one more after it (processes of a rig start a few ms apart); when it
+// does not, a warning (kLocal, kUdp: UDP only) or a TransportError (kShm) names the directory
+// and its free room, instead of a SIGBUS when a page of the segment finds the tmpfs full.
+bool SharedMemoryFits(TransportKind kind, const std::string& dir) {
+  const DeadSegments dead = RemoveDeadSegments(dir);
+  if (dead.removed > 0) {
+    spdlog::info("removed {} shared-memory segment(s) of dead Fast DDS processes from {} ({:.1f} MB)",
+                 dead.removed, dir, static_cast<double>(dead.bytes) / 1e6);
+  }
+  const std::int64_t free_bytes = SharedMemoryFree(dir);
+  const auto need = static_cast<std::int64_t>(2 * kSharedMemoryPerParticipant);
+  if (free_bytes >= need) return true;
+  const std::string room =
+      free_bytes < 0 ? dir + " cannot be read"
+                     : fmt::format("{} has {:.1f} MB free, less than the {:.0f} MB one participant's "
+                                   "shared memory needs with room for the next",
+                                   dir, static_cast<double>(free_bytes) / 1e6,
+                                   static_cast<double>(need) / 1e6);
+  if (kind == TransportKind::kShm) {
+    throw TransportError("transport 'shm': " + room +
+                         "; free or enlarge it (mount -o remount,size=256m " + dir +
+                         "; docker run --shm-size=256m), or use --transport loopback");
+  }
+  spdlog::warn("{}: this process talks over UDP only (the same topics, higher latency); free or "
+               "enlarge it (mount -o remount,size=256m {}; docker run --shm-size=256m)",
+               room, dir);
+  return false;
+}
+
+}  // namespace
+
+TransportKind ApplyTransport(dds::DomainParticipantQos& qos, TransportKind kind,
+                             const std::string& shm_dir) {
   using eprosima::fastdds::rtps::SharedMemTransportDescriptor;
   using eprosima::fastdds::rtps::UDPv4TransportDescriptor;
   auto& transport = qos.transport();
@@ -164,6 +202,14 @@ void ApplyTransport(dds::DomainParticipantQos& qos, TransportKind kind) {
     eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, 127, 0, 0, 1);
     qos.wire_protocol().builtin.initialPeersList.push_back(peer);
   };
+  if (kind != TransportKind::kLoopback && !SharedMemoryFits(kind, shm_dir)) {
+    if (kind == TransportKind::kLocal) kind = TransportKind::kLoopback;
+    if (kind == TransportKind::kUdp) {
+      transport.use_builtin_transports = false;
+      transport.user_transports.push_back(std::make_shared<UDPv4TransportDescriptor>());
+      return kind;
+    }
+  }
   switch (kind) {
     case TransportKind::kLocal:
       transport.use_builtin_transports = false;
@@ -182,9 +228,10 @@ void ApplyTransport(dds::DomainParticipantQos& qos, TransportKind kind) {
       transport.use_builtin_transports = true;
       break;
   }
+  return kind;
 }
 
-dds::DomainParticipantQos NodeParticipantQos(const std::string& name, TransportKind kind,
+dds::DomainParticipantQos NodeParticipantQos(const std::string& name, TransportKind* kind,
                                              bool* transport_from_profile) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos qos = factory->get_default_participant_qos();
@@ -192,7 +239,7 @@ dds::DomainParticipantQos NodeParticipantQos(const std::string& name, TransportK
   if (factory->get_participant_qos_from_profile(name, qos) != ReturnCode_t::RETCODE_OK &&
       factory->get_participant_qos_from_profile("tentacle", qos) != ReturnCode_t::RETCODE_OK) {
     qos = factory->get_default_participant_qos();
-    ApplyTransport(qos, kind);
+    *kind = ApplyTransport(qos, *kind);
     *transport_from_profile = false;
   }
   qos.name(name);

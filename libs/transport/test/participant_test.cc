@@ -112,7 +112,7 @@ TEST(Participant, EachKindGetsItsTransports) {
                                    Expected{TransportKind::kUdp, true, false, false}}) {
     SCOPED_TRACE(std::string(TransportName(expected.kind)));
     DomainParticipantQos qos;
-    ApplyTransport(qos, expected.kind);
+    EXPECT_EQ(ApplyTransport(qos, expected.kind), expected.kind);
     const Transports found = Find(qos);
     EXPECT_EQ(qos.transport().use_builtin_transports, expected.builtin);
     EXPECT_EQ(found.count, std::size_t{expected.shm} + std::size_t{expected.udp});
@@ -132,6 +132,40 @@ TEST(Participant, EachKindGetsItsTransports) {
     ASSERT_EQ(peers.size(), 1u);
     EXPECT_EQ(peers.begin()->address[12], 127);
     EXPECT_EQ(peers.begin()->address[15], 1);
+  }
+}
+
+// No room for shared memory (here: a directory that does not exist, so its room cannot be read):
+// the default kind falls back to UDP on 127.0.0.1, kUdp to plain UDP, and kShm, which has no
+// other transport, is an error naming the directory.
+TEST(Participant, WithNoRoomForSharedMemoryOnlyUdpIsUsed) {
+  const std::string dir = "/nonexistent/tentacle-shm";
+  {
+    DomainParticipantQos qos;
+    EXPECT_EQ(ApplyTransport(qos, TransportKind::kLocal, dir), TransportKind::kLoopback);
+    const Transports found = Find(qos);
+    EXPECT_FALSE(qos.transport().use_builtin_transports);
+    EXPECT_EQ(found.count, 1u);
+    EXPECT_EQ(found.shm, nullptr);
+    ASSERT_NE(found.udp, nullptr);
+    EXPECT_EQ(found.udp->interfaceWhiteList.size(), 1u);
+  }
+  {
+    DomainParticipantQos qos;
+    EXPECT_EQ(ApplyTransport(qos, TransportKind::kUdp, dir), TransportKind::kUdp);
+    const Transports found = Find(qos);
+    EXPECT_FALSE(qos.transport().use_builtin_transports);
+    EXPECT_EQ(found.count, 1u);
+    EXPECT_EQ(found.shm, nullptr);
+    ASSERT_NE(found.udp, nullptr);
+    EXPECT_TRUE(found.udp->interfaceWhiteList.empty());
+  }
+  DomainParticipantQos qos;
+  try {
+    ApplyTransport(qos, TransportKind::kShm, dir);
+    FAIL() << "no error";
+  } catch (const TransportError& error) {
+    EXPECT_NE(std::string(error.what()).find(dir), std::string::npos) << error.what();
   }
 }
 

@@ -9,6 +9,7 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
 #include "tentacle/transport/domain.h"
+#include "tentacle/transport/shared_memory.h"
 
 namespace tentacle::transport {
 
@@ -20,14 +21,19 @@ void RouteFastDdsLog();
 /// file throws TransportError naming it.
 void LoadProfiles(const std::string& explicit_file);
 
-/// Sets the transports of `kind` (TransportKind has the list) on a default participant QoS.
-void ApplyTransport(eprosima::fastdds::dds::DomainParticipantQos& qos, TransportKind kind);
+/// Sets the transports of `kind` (TransportKind has the list) on a default participant QoS and
+/// returns the kind it set. Shared memory is taken only when it fits in `shm_dir`
+/// (shared_memory.h: the dead segments there are removed first); when it does not, kLocal
+/// becomes kLoopback and kUdp plain UDP, with one warning naming the directory, and kShm throws
+/// TransportError.
+TransportKind ApplyTransport(eprosima::fastdds::dds::DomainParticipantQos& qos, TransportKind kind,
+                             const std::string& shm_dir = kSharedMemoryDir);
 
 /// The participant QoS of a Node named `name`: an XML participant profile named after the
 /// process, or "tentacle", when one is loaded (then *transport_from_profile is true); otherwise
-/// the defaults with ApplyTransport(kind).
+/// the defaults with ApplyTransport(*kind), which may change *kind (no room for shared memory).
 eprosima::fastdds::dds::DomainParticipantQos NodeParticipantQos(const std::string& name,
-                                                                TransportKind kind,
+                                                                TransportKind* kind,
                                                                 bool* transport_from_profile);
 
 /// DDS Security for one participant: the folder (`tentaclectl security init`) and the identity
