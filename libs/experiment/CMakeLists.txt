@@ -1,6 +1,6 @@
 # The paper's experiments on the simulated rig (docs/experiments.md): the trials' plans, the
 # intervals read off the recordings, statistics and the report. tentacle-experiment runs them.
-tentacle_cc_library(NAME experiment SRCS src/stats.cc src/response.cc src/svg.cc
+tentacle_cc_library(NAME experiment SRCS src/stats.cc src/response.cc src/svg.cc src/report.cc
   DEPS tentacle::proto nlohmann_json::nlohmann_json
   PRIVATE_DEPS tentacle::msgs tentacle::mcap tentacle::random tentacle::transport)
 

@@ -136,3 +136,9 @@ tentacle_cc_test(NAME shared_memory_room_test SRCS shared_memory_room_test.cc
 set_tests_properties(shared_memory_room_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 add_dependencies(shared_memory_room_test tentacle-demo-source tentacle-demo-relay
   tentacle-monitor)
+
+# tentacle-experiment response, three trials per configuration (docs/experiments.md).
+tentacle_cc_test(NAME experiment_tool_test SRCS experiment_test.cc
+  DEPS tentacle::test_support nlohmann_json::nlohmann_json LABELS multiprocess TIMEOUT 480
+  RESOURCE_LOCK rig)
+add_dependencies(experiment_tool_test ${TENTACLE_RIG_EXECUTABLES} tentacle-experiment)

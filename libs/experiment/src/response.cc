@@ -200,6 +200,7 @@ std::vector<ResponseTrial> AnalyzeResponse(const std::vector<ResponseTrialPlan>&
     t.onset_to_threshold_ms = static_cast<double>(crossed - onset) / 1e6;
     t.threshold_to_bus_ms = static_cast<double>(goal_ns - crossed) / 1e6;
     t.bus_to_motion_ms = static_cast<double>(motion_ns - goal_ns) / 1e6;
+    t.threshold_to_motion_ms = static_cast<double>(motion_ns - crossed) / 1e6;
     t.onset_to_bus_ms = static_cast<double>(goal_ns - onset) / 1e6;
     t.onset_to_motion_ms = static_cast<double>(motion_ns - onset) / 1e6;
   }
@@ -211,8 +212,9 @@ const std::vector<std::pair<std::string, std::string>>& ResponseIntervals() {
       {"onset_to_threshold", "EMG onset -> activation over the threshold (the envelope's rise)"},
       {"threshold_to_bus", "threshold crossing -> goal velocity written on the bus"},
       {"bus_to_motion", "goal on the bus -> first motion of the shaft"},
-      {"onset_to_bus", "EMG onset -> goal on the bus (the paper's Methods: command sent)"},
-      {"onset_to_motion", "EMG onset -> first motion (the paper's Results: motor movement)"},
+      {"threshold_to_motion", "threshold crossing -> first motion of the shaft"},
+      {"onset_to_bus", "EMG onset -> goal on the bus"},
+      {"onset_to_motion", "EMG onset -> first motion of the shaft"},
   };
   return intervals;
 }
@@ -234,8 +236,8 @@ nlohmann::json ResponseReport(const ResponseConfiguration& configuration,
       j["missing"] = t.missing;
     } else {
       ++complete;
-      const double ms[] = {t.onset_to_threshold_ms, t.threshold_to_bus_ms, t.bus_to_motion_ms,
-                           t.onset_to_bus_ms, t.onset_to_motion_ms};
+      const double ms[] = {t.onset_to_threshold_ms,  t.threshold_to_bus_ms, t.bus_to_motion_ms,
+                           t.threshold_to_motion_ms, t.onset_to_bus_ms,     t.onset_to_motion_ms};
       for (std::size_t k = 0; k < values.size(); ++k) {
         j[ResponseIntervals()[k].first + "_ms"] = ms[k];
         values[k].push_back(ms[k]);

@@ -76,10 +76,6 @@ std::string StackedBars(const std::string& title, const std::vector<std::string>
     svg += "<rect x='" + Num(x(band.low)) + "' y='" + Num(top) + "' width='" +
            Num(x(band.high) - x(band.low)) + "' height='" + Num(bottom - top) +
            "' fill='#999' fill-opacity='0.18'/>\n";
-    svg += "<line x1='" + Num(x(band.mark)) + "' x2='" + Num(x(band.mark)) + "' y1='" + Num(top) +
-           "' y2='" + Num(bottom) + "' stroke='#555' stroke-dasharray='4 3'/>\n";
-    svg += "<text x='" + Num(x(band.mark) + 3) + "' y='" + Num(bottom + 32) + "' fill='#555'>" +
-           XmlEscape(band.label) + "</text>\n";
   }
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const double y = top + row_h * static_cast<double>(r);
@@ -93,6 +89,16 @@ std::string StackedBars(const std::string& title, const std::vector<std::string>
              "' fill='" + kColours[k % 5] + "'/>\n";
       at += length;
     }
+  }
+  // The bands' marks over the bars.
+  for (const Band& band : bands) {
+    svg += "<line x1='" + Num(x(band.mark)) + "' x2='" + Num(x(band.mark)) + "' y1='" + Num(top) +
+           "' y2='" + Num(bottom) + "' stroke='#333' stroke-dasharray='4 3'/>\n";
+    svg += "<rect x='" + Num(x(band.low)) + "' y='" + Num(top) + "' width='" +
+           Num(x(band.high) - x(band.low)) + "' height='" + Num(bottom - top) +
+           "' fill='none' stroke='#777' stroke-dasharray='2 2'/>\n";
+    svg += "<text x='" + Num(x(band.mark) + 3) + "' y='" + Num(bottom + 32) + "' fill='#333'>" +
+           XmlEscape(band.label) + "</text>\n";
   }
   svg += "<line x1='" + Num(left) + "' x2='" + Num(left + plot_w) + "' y1='" + Num(bottom) +
          "' y2='" + Num(bottom) + "' stroke='black'/>\n";

@@ -115,6 +115,7 @@ TEST(ResponseAnalysis, ReadsEachIntervalOffTheSamples) {
   EXPECT_NEAR(trials[0].bus_to_motion_ms, 47.8 - 40.5, 1e-6);
   EXPECT_NEAR(trials[0].onset_to_motion_ms, 47.8, 1e-6);
   EXPECT_NEAR(trials[0].onset_to_bus_ms, 40.5, 1e-6);
+  EXPECT_NEAR(trials[0].threshold_to_motion_ms, 7.8, 1e-6);
   EXPECT_FALSE(trials[1].complete);
   EXPECT_EQ(trials[1].missing, "motion");
   EXPECT_FALSE(trials[2].complete);

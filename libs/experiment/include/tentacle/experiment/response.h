@@ -69,7 +69,7 @@ struct ResponseTrial {
   bool complete = false;
   std::string missing;  ///< what was not seen when incomplete: "threshold", "goal", "motion"
   double onset_to_threshold_ms = 0, threshold_to_bus_ms = 0, bus_to_motion_ms = 0;
-  double onset_to_bus_ms = 0, onset_to_motion_ms = 0;
+  double threshold_to_motion_ms = 0, onset_to_bus_ms = 0, onset_to_motion_ms = 0;
 };
 
 /// Each planned trial, measured in its own window (onset to the next onset): the first
