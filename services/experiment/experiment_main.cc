@@ -27,6 +27,7 @@
 #include "tentacle/experiment/report.h"
 #include "tentacle/experiment/response.h"
 #include "tentacle/experiment/svg.h"
+#include "tentacle/experiment/zones.h"
 #include "tentacle/process/child.h"
 
 namespace fs = std::filesystem;
@@ -38,7 +39,8 @@ constexpr const char* kSummary =
     "Runs the paper's experiments on the simulated rig and writes report.md, report.json and\n"
     "figures/ to --output (default: build/report). EXPERIMENT: response (the response time,\n"
     "onset -> threshold -> goal on the bus -> first motion, in the paper's one-channel biceps\n"
-    "configuration, the shipped one-channel mode and the two-channel mode).\n"
+    "configuration, the shipped one-channel mode and the two-channel mode), zones (the haptic\n"
+    "test: randomised target zones, a hidden reference, border -> tactor onset latency).\n"
     "Exit codes: 0 report written, 1 a run failed, 2 bad command line.";
 
 std::string SelfDir() {
@@ -165,6 +167,61 @@ json RigConditions(const json& summary) {
   return rig;
 }
 
+// The conditions of a set of runs, in one line and as figures.
+json Conditions(const Options& o, double load_before, double load_after, const char* what) {
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "%s, %d CPUs (%s), %d busy process(es) beside the rig, load average %.2f before "
+                "and %.2f after; %d trials %s, seed %llu",
+                UtcNow().c_str(), Machine()["cpus"].get<int>(),
+                Machine()["kernel"].get<std::string>().c_str(), o.busy, load_before, load_after,
+                o.trials, what, static_cast<unsigned long long>(o.seed));
+  return {{"date", UtcNow()},          {"machine", Machine()},
+          {"busy_processes", o.busy},  {"load_average_before", load_before},
+          {"load_average_after", load_after}, {"trials", o.trials},
+          {"seed", o.seed},            {"summary", line}};
+}
+
+json RunZones(const Options& o, const fs::path& out) {
+  using namespace tentacle::experiment;
+  spdlog::info("zones: {} trials, seed {}", o.trials, o.seed);
+  const double load_before = LoadAverage();
+  const ZonePlan plan = PlanZoneTrials(o.trials, o.seed);
+  const ResponseConfiguration& two = ResponseConfigurations().back();
+  std::int64_t zero_ns = 0;
+  const fs::path dir = out / "runs" / "zones";
+  const json summary =
+      RunRig(o, dir, tentacle::config::ToText(plan.scenario), two.control_config, &zero_ns);
+  const json rig = RigConditions(summary);
+  const auto rotation = ReadRotation(rig["recording"]);
+  const auto tactors = ReadTactorLog((dir / "rig" / "tactors.csv").string());
+  const auto trials = AnalyzeZones(plan.trials, zero_ns, rotation, tactors);
+  json report = ZonesReport(trials);
+  report["rig"] = rig;
+  report["conditions"] = Conditions(o, load_before, LoadAverage(), "in one rig run");
+  report["paper"] = {{"participants", 8}, {"trials", "more than 30"}, {"identified", "all"}};
+  // The hidden reference, as the paper's LED log: every border crossed, when.
+  std::ofstream reference(dir / "reference.csv");
+  reference << "t_ns,zone_entered\n";
+  for (const BorderCrossing& c : ReferenceCrossings(rotation)) {
+    reference << c.t_ns << ',' << c.zone << '\n';
+  }
+  std::vector<BarRow> rows;
+  for (const ZoneTrial& t : trials) {
+    rows.push_back({"trial " + std::to_string(t.plan.index + 1) + ": target " +
+                        std::to_string(t.plan.target_zone) + ", answer " +
+                        std::to_string(t.answer),
+                    {t.stop_rotation_deg}});
+  }
+  WriteFile(out / "figures" / "zones.svg",
+            StackedBars("Where each trial stopped (motor rotation) and the zones, seed " +
+                            std::to_string(o.seed),
+                        {"rotation at the stop"}, rows, "degrees of motor rotation",
+                        {{10, 200, 10, "zone 1"}, {200, 400, 200, "zone 2"},
+                         {400, 600, 400, "zone 3"}}));
+  return report;
+}
+
 json RunResponse(const Options& o, const fs::path& out) {
   using namespace tentacle::experiment;
   json configurations = json::array();
@@ -205,19 +262,8 @@ json RunResponse(const Options& o, const fs::path& out) {
                             kPaperResponseMeanMs + kPaperResponseSdMs, kPaperResponseMeanMs,
                             "paper: 77 ± 19 ms"}}));
   }
-  const double load_after = LoadAverage();
-  char line[256];
-  std::snprintf(line, sizeof line,
-                "%s, %d CPUs (%s), %d busy process(es) beside the rig, load average %.2f before "
-                "and %.2f after; %d trials per configuration, seed %llu; one rig run per "
-                "configuration, one after the other",
-                UtcNow().c_str(), Machine()["cpus"].get<int>(),
-                Machine()["kernel"].get<std::string>().c_str(), o.busy, load_before, load_after,
-                o.trials, static_cast<unsigned long long>(o.seed));
-  json conditions = {{"date", UtcNow()},          {"machine", Machine()},
-                     {"busy_processes", o.busy},  {"load_average_before", load_before},
-                     {"load_average_after", load_after}, {"trials_per_configuration", o.trials},
-                     {"seed", o.seed},            {"summary", line}};
+  json conditions = Conditions(o, load_before, LoadAverage(),
+                               "per configuration, one rig run each, one after the other");
   return {{"configurations", configurations},
           {"conditions", conditions},
           {"paper", {{"mean_ms", tentacle::experiment::kPaperResponseMeanMs},
@@ -237,7 +283,7 @@ int main(int argc, char** argv) {
   o.output = (fs::path(o.bin_dir) / ".." / "report").lexically_normal().string();
   o.manifest = std::string(TENTACLE_SOURCE_DIR) + "/deploy/sim-rig/manifest.txtpb";
   int seed = 1;
-  cli.flags().AllowPositional("EXPERIMENT", "response", &experiments);
+  cli.flags().AllowPositional("EXPERIMENT", "response | zones", &experiments);
   cli.flags().AddString("output", "folder of the report (default: build/report)", &o.output);
   cli.flags().AddInt("trials", "trials per configuration (the paper: 30)", &o.trials);
   cli.flags().AddInt("seed", "seed of the trials' contractions", &seed);
@@ -245,9 +291,10 @@ int main(int argc, char** argv) {
   cli.flags().AddInt("busy", "busy processes beside the rig (a loaded lab computer)", &o.busy);
   cli.flags().AddString("manifest", "the sim rig's launch manifest", &o.manifest);
   if (auto code = cli.Parse(argc, argv)) return *code;
-  if (experiments.size() != 1) return cli.UsageError("give one EXPERIMENT: response");
-  if (experiments[0] != "response") {
-    return cli.UsageError("unknown EXPERIMENT '" + experiments[0] + "' (expected: response)");
+  if (experiments.size() != 1) return cli.UsageError("give one EXPERIMENT: response or zones");
+  const std::string experiment = experiments[0];
+  if (experiment != "response" && experiment != "zones") {
+    return cli.UsageError("unknown EXPERIMENT '" + experiment + "' (expected: response, zones)");
   }
   if (o.trials < 1 || o.trials > 500) return cli.UsageError("--trials must be in 1..500");
   if (seed < 0) return cli.UsageError("--seed must be >= 0");
@@ -258,14 +305,20 @@ int main(int argc, char** argv) {
   const fs::path out(o.output);
   try {
     auto hogs = Busy(o.busy);
-    json report = {{"generated_by", "tentacle-experiment"}, {"date", UtcNow()}};
-    report["response"] = RunResponse(o, out);
+    // The sections of an earlier run stay: `response` then `zones` build one report.
+    json report = json::parse(Slurp((out / "report.json").string()), nullptr, false);
+    if (!report.is_object()) report = json::object();
+    report["generated_by"] = "tentacle-experiment";
+    report["date"] = UtcNow();
+    if (experiment == "response") report["response"] = RunResponse(o, out);
+    if (experiment == "zones") report["zones"] = RunZones(o, out);
     hogs.clear();
     WriteFile(out / "report.json", report.dump(2) + "\n");
     std::string md = "# Tentacle: the paper's experiments on the simulated rig\n\n";
     md += "Written by `tentacle-experiment` on " + report["date"].get<std::string>() +
           "; every figure is in report.json.\n\n";
-    md += tentacle::experiment::ResponseMarkdown(report["response"]);
+    if (report.contains("response")) md += tentacle::experiment::ResponseMarkdown(report["response"]);
+    if (report.contains("zones")) md += tentacle::experiment::ZonesMarkdown(report["zones"]);
     WriteFile(out / "report.md", md);
     std::printf("report: %s\n", (out / "report.md").string().c_str());
   } catch (const std::exception& e) {

@@ -34,6 +34,7 @@
 #include "tentacle/security/manifest_grants.h"
 #include "tentacle/translate/calibration.h"
 #include "tentacle/transport/writer.h"
+#include "study_zones.h"
 
 namespace {
 
@@ -303,7 +304,8 @@ int Security(const std::vector<std::string>& args, const std::vector<std::string
 }  // namespace
 
 int main(int argc, char** argv) {
-  tentacle::app::App app("tentaclectl", "Operator commands: calibrate, load.");
+  tentacle::app::App app("tentaclectl",
+                         "Operator commands: calibrate, load, security, study zones.");
   std::vector<std::string> positional;
   std::string user;
   std::string method = "mvc";
@@ -313,7 +315,8 @@ int main(int argc, char** argv) {
   double reference_activation = 0.5;
   bool yes = false;
   app.flags().AllowPositional(
-      "COMMAND", "calibrate | load | security init DIR | security add NAME | security list",
+      "COMMAND",
+      "calibrate | load | security init DIR | security add NAME | security list | study zones",
       &positional);
   app.flags().AddString("user", "user name of the profile", &user);
   app.flags().AddString("method", "mvc | rvc", &method);
@@ -336,7 +339,59 @@ int main(int argc, char** argv) {
                         &writes);
   app.flags().AddString("reads", "security add: topics the identity may read, comma-separated",
                         &reads);
+  std::string participant, study_output, dry_run;
+  int trials = 30, seed = 1;
+  app.flags().AddString("participant", "study zones: the participant's id (in every CSV row)",
+                        &participant);
+  app.flags().AddInt("trials", "study zones: trials (the paper: more than 30)", &trials);
+  app.flags().AddInt("seed", "study zones: seed of the target zones' order", &seed);
+  app.flags().AddString("output",
+                        "study zones: the CSV the trials go to (default: zones-PARTICIPANT.csv)",
+                        &study_output);
+  app.flags().AddString("dry-run-scenario",
+                        "study zones: write the sim-rig session of a simulated participant who "
+                        "follows the same targets to this file, and exit",
+                        &dry_run);
   if (auto code = app.Parse(argc, argv)) return *code;
+  if (!positional.empty() && positional[0] == "study") {
+    if (positional.size() != 2 || positional[1] != "zones") {
+      std::fprintf(stderr, "tentaclectl: the study is 'study zones'\n");
+      return 2;
+    }
+    if (trials < 1 || trials > 300) {
+      std::fprintf(stderr, "tentaclectl: --trials must be in 1..300\n");
+      return 2;
+    }
+    if (seed < 0) {
+      std::fprintf(stderr, "tentaclectl: --seed must be >= 0\n");
+      return 2;
+    }
+    tentacle::tentaclectl::StudyOptions study;
+    study.participant = participant;
+    study.trials = trials;
+    study.seed = static_cast<std::uint64_t>(seed);
+    if (!dry_run.empty()) {
+      std::ofstream(dry_run) << tentacle::tentaclectl::DryRunScenario(study);
+      return 0;
+    }
+    if (participant.empty() ||
+        participant.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                      "0123456789_-") != std::string::npos) {
+      std::fprintf(stderr,
+                   "tentaclectl: --participant is required: letters, digits, _ and - only\n");
+      return 2;
+    }
+    study.output = study_output.empty() ? "zones-" + participant + ".csv" : study_output;
+    try {
+      auto options = app.NodeOptions();
+      options.publish_health = false;
+      transport::Node node(options);
+      return tentacle::tentaclectl::StudyZones(node, study, std::cin, std::cout);
+    } catch (const std::exception& error) {
+      spdlog::error("{}", error.what());
+      return 1;
+    }
+  }
   if (!positional.empty() && positional[0] == "security") {
     manifests = SplitList(manifest);
     return Security(positional, manifests, app.NodeOptions().security_dir, days, writes, reads);

@@ -137,8 +137,10 @@ set_tests_properties(shared_memory_room_test PROPERTIES SKIP_REGULAR_EXPRESSION 
 add_dependencies(shared_memory_room_test tentacle-demo-source tentacle-demo-relay
   tentacle-monitor)
 
-# tentacle-experiment response, three trials per configuration (docs/experiments.md).
+# tentacle-experiment response (two trials per configuration) and zones (three), and tentaclectl
+# study zones against the zone run's recording (docs/experiments.md).
 tentacle_cc_test(NAME experiment_tool_test SRCS experiment_test.cc
   DEPS tentacle::test_support nlohmann_json::nlohmann_json LABELS multiprocess TIMEOUT 480
   RESOURCE_LOCK rig)
-add_dependencies(experiment_tool_test ${TENTACLE_RIG_EXECUTABLES} tentacle-experiment)
+add_dependencies(experiment_tool_test ${TENTACLE_RIG_EXECUTABLES} tentacle-experiment tentaclectl
+  tentacle-replay)

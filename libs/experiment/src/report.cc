@@ -110,4 +110,58 @@ std::string ResponseMarkdown(const nlohmann::json& response) {
   return md;
 }
 
+std::string ZonesMarkdown(const nlohmann::json& zones) {
+  std::string md = "## Zone feedback\n\n";
+  md +=
+      "The paper's haptic test: the user coils the tentacle and says which zone (1, 2 or 3; "
+      "200° of motor rotation each) it is in from the vibration alone, while a hidden LED, lit "
+      "by the system whenever a new zone is entered, is the reference; more than 30 trials with "
+      "8 participants, all of whom identified the zone (no rate is given). Here the user is "
+      "simulated: each trial coils into a randomised target zone (each zone equally often), "
+      "stops, holds for 1.5 s, and uncoils with the triceps. The hidden reference is the "
+      "coiling servo's rotation from the recording (`tentacle/actuation/motor_state`, motor 1) "
+      "against the paper's borders (and the 10° rest band below which nothing vibrates); the "
+      "tactors' onsets come from the band simulator's own microsecond log. The simulated "
+      "participant answers with the number of tactors that started during the coil, the "
+      "cumulative code the paper teaches; so the answer tests the system's side of the "
+      "protocol (every border gives its tactor's onset, once, and nothing else starts), not "
+      "a person's perception, for which `tentaclectl study zones` runs the protocol with a "
+      "real band.\n\n";
+  md += "Conditions: " + zones["conditions"].value("summary", std::string("-")) +
+        "; the rig's run: " + zones["rig"].value("summary", std::string("-")) + ".\n\n";
+  const int trials = static_cast<int>(zones["trials"].size());
+  md += "| figure | ours | paper |\n|---|---|---|\n";
+  md += "| trials (complete) | " + std::to_string(trials) + " (" +
+        std::to_string(zones["complete"].get<int>()) +
+        ") | \"more than 30 experiments involving 8 participants\" |\n";
+  md += "| zone identified (counting the onsets) | " + std::to_string(zones["correct"].get<int>()) +
+        " / " + std::to_string(trials) + " | all participants identified the zone |\n";
+  md += "| stopped in the target zone (open-loop coil) | " +
+        std::to_string(zones["on_target"].get<int>()) + " / " + std::to_string(trials) +
+        " | — (the paper's users watched the tentacle) |\n";
+  md += "| tactor onsets / zones entered | " + std::to_string(zones["onsets"].get<int>()) + " / " +
+        std::to_string(zones["zones_entered"].get<int>()) + " | one tactor per zone |\n";
+  const char* borders[][2] = {{"all", "every border"},
+                              {"rest_band_10deg", "leaving rest (10°) -> tactor 1"},
+                              {"border_200deg", "200° -> tactor 2"},
+                              {"border_400deg", "400° -> tactor 3"}};
+  for (const auto& [key, what] : borders) {
+    const nlohmann::json& s = zones["latency_ms"][key];
+    if (s["n"].get<int>() == 0) continue;
+    md += std::string("| ") + what + ": border -> tactor onset, mean ± SD (p99, max), ms | " +
+          MeanSd(s) + " (" + Fixed(s["p99"]) + ", " + Fixed(s["max"]) + "), n = " +
+          std::to_string(s["n"].get<int>()) + " | not measured (its Discussion proposes it) |\n";
+  }
+  md += "\nConfusion (rows: the reference's zone when the tentacle stopped, columns: the "
+        "answer 0-3):\n\n| actual \\ answer | 0 | 1 | 2 | 3 |\n|---|---|---|---|---|\n";
+  const nlohmann::json& confusion = zones["confusion_actual_by_answer"];
+  for (std::size_t a = 0; a < confusion.size(); ++a) {
+    md += "| " + std::to_string(a);
+    for (const auto& n : confusion[a]) md += " | " + std::to_string(n.get<int>());
+    md += " |\n";
+  }
+  md += "\n![zones](figures/zones.svg)\n\n";
+  return md;
+}
+
 }  // namespace tentacle::experiment

@@ -63,7 +63,8 @@ const std::vector<Shipped>& ShippedTable() {
            kKinematics}}},
         {"tentacle-record", {"record", {}, EveryTopic()}},
         {"tentacle-web", {"web", {}, EveryTopic()}},
-        {"tentaclectl", {"tentaclectl", {kCalibrationRequest}, {kCalibrationState}}},
+        // calibrate, load; study zones reads the coiling servo's rotation (the hidden reference).
+        {"tentaclectl", {"tentaclectl", {kCalibrationRequest}, {kCalibrationState, kMotorState}}},
         // The transport benchmark's own topics (tentacle-bench-transport --security).
         {"tentacle-bench-transport", {"bench-transport", {kBench}, {kBench}}},
     };

@@ -19,4 +19,8 @@ inline constexpr double kOptimalLowMs = 100, kOptimalHighMs = 125;
 /// `figures/response_<name>.svg`.
 std::string ResponseMarkdown(const nlohmann::json& response);
 
+/// The "## Zone feedback" section from report.json's "zones" (ZonesReport's figures plus
+/// "conditions" and "rig"); its figure is `figures/zones.svg`.
+std::string ZonesMarkdown(const nlohmann::json& zones);
+
 }  // namespace tentacle::experiment
