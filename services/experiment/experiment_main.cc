@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include "tentacle/app/cli.h"
 #include "tentacle/config/text_config.h"
@@ -120,9 +120,15 @@ json RunRig(const Options& o, const fs::path& dir, const std::string& scenario_t
              4'000'000'000LL;
   tentacle::process::SpawnOptions spawn;
   spawn.path = o.bin_dir + "/tentacle-launch";
-  spawn.args = {o.manifest,           "--domain",      std::to_string(o.domain), "--run-dir",
-                (dir / "rig").string(), "--summary-json", (dir / "summary.json").string(),
-                "--start-at-ns",      std::to_string(*zero_ns)};
+  spawn.args = {o.manifest,
+                "--domain",
+                std::to_string(o.domain),
+                "--run-dir",
+                (dir / "rig").string(),
+                "--summary-json",
+                (dir / "summary.json").string(),
+                "--start-at-ns",
+                std::to_string(*zero_ns)};
   spawn.env = {"SCENARIO=" + scenario.string(), "CONTROL_CONFIG=" + control.string(),
                "RECORDINGS_DIR=" + dir.string(), "WEB_PORT=0"};
   spawn.stdout_to = tentacle::process::Output::kPipe;
@@ -176,10 +182,14 @@ json Conditions(const Options& o, double load_before, double load_after, const c
                 UtcNow().c_str(), Machine()["cpus"].get<int>(),
                 Machine()["kernel"].get<std::string>().c_str(), o.busy, load_before, load_after,
                 o.trials, what, static_cast<unsigned long long>(o.seed));
-  return {{"date", UtcNow()},          {"machine", Machine()},
-          {"busy_processes", o.busy},  {"load_average_before", load_before},
-          {"load_average_after", load_after}, {"trials", o.trials},
-          {"seed", o.seed},            {"summary", line}};
+  return {{"date", UtcNow()},
+          {"machine", Machine()},
+          {"busy_processes", o.busy},
+          {"load_average_before", load_before},
+          {"load_average_after", load_after},
+          {"trials", o.trials},
+          {"seed", o.seed},
+          {"summary", line}};
 }
 
 json RunZones(const Options& o, const fs::path& out) {
@@ -209,16 +219,15 @@ json RunZones(const Options& o, const fs::path& out) {
   std::vector<BarRow> rows;
   for (const ZoneTrial& t : trials) {
     rows.push_back({"trial " + std::to_string(t.plan.index + 1) + ": target " +
-                        std::to_string(t.plan.target_zone) + ", answer " +
-                        std::to_string(t.answer),
+                        std::to_string(t.plan.target_zone) + ", answer " + std::to_string(t.answer),
                     {t.stop_rotation_deg}});
   }
-  WriteFile(out / "figures" / "zones.svg",
-            StackedBars("Where each trial stopped (motor rotation) and the zones, seed " +
-                            std::to_string(o.seed),
-                        {"rotation at the stop"}, rows, "degrees of motor rotation",
-                        {{10, 200, 10, "zone 1"}, {200, 400, 200, "zone 2"},
-                         {400, 600, 400, "zone 3"}}));
+  WriteFile(
+      out / "figures" / "zones.svg",
+      StackedBars(
+          "Where each trial stopped (motor rotation) and the zones, seed " + std::to_string(o.seed),
+          {"rotation at the stop"}, rows, "degrees of motor rotation",
+          {{10, 200, 10, "zone 1"}, {200, 400, 200, "zone 2"}, {400, 600, 400, "zone 3"}}));
   return report;
 }
 
@@ -246,31 +255,33 @@ json RunResponse(const Options& o, const fs::path& out) {
     std::vector<BarRow> rows;
     for (const ResponseTrial& t : trials) {
       BarRow row;
-      row.label = "trial " + std::to_string(t.plan.index + 1) +
-                  (t.plan.channel == 1 ? " (triceps)" : "");
-      if (t.complete) row.segments = {t.onset_to_threshold_ms, t.threshold_to_bus_ms, t.bus_to_motion_ms};
-      else row.label += ": no " + t.missing;
+      row.label =
+          "trial " + std::to_string(t.plan.index + 1) + (t.plan.channel == 1 ? " (triceps)" : "");
+      if (t.complete)
+        row.segments = {t.onset_to_threshold_ms, t.threshold_to_bus_ms, t.bus_to_motion_ms};
+      else
+        row.label += ": no " + t.missing;
       rows.push_back(row);
     }
-    WriteFile(out / "figures" / ("response_" + c.name + ".svg"),
-              StackedBars("Response time per trial, " + c.name + " (seed " +
-                              std::to_string(o.seed) + ")",
-                          {"onset -> threshold", "threshold -> goal on the bus",
-                           "goal -> first motion"},
-                          rows, "ms from the EMG onset",
-                          {{kPaperResponseMeanMs - kPaperResponseSdMs,
-                            kPaperResponseMeanMs + kPaperResponseSdMs, kPaperResponseMeanMs,
-                            "paper: 77 ± 19 ms"}}));
+    WriteFile(
+        out / "figures" / ("response_" + c.name + ".svg"),
+        StackedBars(
+            "Response time per trial, " + c.name + " (seed " + std::to_string(o.seed) + ")",
+            {"onset -> threshold", "threshold -> goal on the bus", "goal -> first motion"}, rows,
+            "ms from the EMG onset",
+            {{kPaperResponseMeanMs - kPaperResponseSdMs, kPaperResponseMeanMs + kPaperResponseSdMs,
+              kPaperResponseMeanMs, "paper: 77 ± 19 ms"}}));
   }
   json conditions = Conditions(o, load_before, LoadAverage(),
                                "per configuration, one rig run each, one after the other");
   return {{"configurations", configurations},
           {"conditions", conditions},
-          {"paper", {{"mean_ms", tentacle::experiment::kPaperResponseMeanMs},
-                     {"sd_ms", tentacle::experiment::kPaperResponseSdMs},
-                     {"trials", tentacle::experiment::kPaperResponseTrials},
-                     {"optimal_range_ms", {tentacle::experiment::kOptimalLowMs,
-                                           tentacle::experiment::kOptimalHighMs}}}}};
+          {"paper",
+           {{"mean_ms", tentacle::experiment::kPaperResponseMeanMs},
+            {"sd_ms", tentacle::experiment::kPaperResponseSdMs},
+            {"trials", tentacle::experiment::kPaperResponseTrials},
+            {"optimal_range_ms",
+             {tentacle::experiment::kOptimalLowMs, tentacle::experiment::kOptimalHighMs}}}}};
 }
 
 }  // namespace
@@ -317,7 +328,8 @@ int main(int argc, char** argv) {
     std::string md = "# Tentacle: the paper's experiments on the simulated rig\n\n";
     md += "Written by `tentacle-experiment` on " + report["date"].get<std::string>() +
           "; every figure is in report.json.\n\n";
-    if (report.contains("response")) md += tentacle::experiment::ResponseMarkdown(report["response"]);
+    if (report.contains("response"))
+      md += tentacle::experiment::ResponseMarkdown(report["response"]);
     if (report.contains("zones")) md += tentacle::experiment::ZonesMarkdown(report["zones"]);
     WriteFile(out / "report.md", md);
     std::printf("report: %s\n", (out / "report.md").string().c_str());

@@ -68,7 +68,8 @@ std::string DryRunScenario(const StudyOptions& options) {
 int StudyZones(transport::Node& node, const StudyOptions& o, std::istream& in, std::ostream& out) {
   Servo servo;
   auto reader = node.CreateReader<msg::MotorState>(
-      transport::topic::kMotorState, [&servo](const msg::MotorState& m, const transport::ReceiveInfo&) {
+      transport::topic::kMotorState,
+      [&servo](const msg::MotorState& m, const transport::ReceiveInfo&) {
         if (m.motor_id() != 1) return;
         std::lock_guard<std::mutex> lock(servo.mutex);
         servo.seen = true;
@@ -147,18 +148,17 @@ int StudyZones(transport::Node& node, const StudyOptions& o, std::istream& in, s
     char rotation_text[32];
     std::snprintf(rotation_text, sizeof rotation_text, "%.1f", stop_rotation);
     if (skip) {
-      csv << o.participant << ',' << i + 1 << ',' << target << ',' << actual << ','
-          << rotation_text << ",skipped,," << stopped_at << '\n'
+      csv << o.participant << ',' << i + 1 << ',' << target << ',' << actual << ',' << rotation_text
+          << ",skipped,," << stopped_at << '\n'
           << std::flush;
     } else {
       ++answered;
       if (answer == actual) ++correct;
-      csv << o.participant << ',' << i + 1 << ',' << target << ',' << actual << ','
-          << rotation_text << ',' << answer << ',' << (answer == actual ? 1 : 0) << ','
-          << stopped_at << '\n'
+      csv << o.participant << ',' << i + 1 << ',' << target << ',' << actual << ',' << rotation_text
+          << ',' << answer << ',' << (answer == actual ? 1 : 0) << ',' << stopped_at << '\n'
           << std::flush;
-      out << "Reference (hidden LED): zone " << actual << " at " << rotation_text << " deg: "
-          << (answer == actual ? "correct" : "wrong") << ".\n";
+      out << "Reference (hidden LED): zone " << actual << " at " << rotation_text
+          << " deg: " << (answer == actual ? "correct" : "wrong") << ".\n";
     }
     out << "Ask the participant to uncoil back to rest.\n" << std::flush;
     if (!WaitFor(servo, o.timeout_s, [&](double rotation, double) {
@@ -167,8 +167,9 @@ int StudyZones(transport::Node& node, const StudyOptions& o, std::istream& in, s
       out << "the tentacle did not return to rest within " << o.timeout_s << " s\n";
     }
   }
-  out << "\n" << correct << " of " << answered << " answers correct; the trials are in "
-      << o.output << "\n";
+  out << "\n"
+      << correct << " of " << answered << " answers correct; the trials are in " << o.output
+      << "\n";
   return 0;
 }
 

@@ -28,13 +28,13 @@
 
 #include <spdlog/spdlog.h>
 
+#include "study_zones.h"
 #include "tentacle/app/app.h"
 #include "tentacle/config/text_config.h"
 #include "tentacle/security/folder.h"
 #include "tentacle/security/manifest_grants.h"
 #include "tentacle/translate/calibration.h"
 #include "tentacle/transport/writer.h"
-#include "study_zones.h"
 
 namespace {
 

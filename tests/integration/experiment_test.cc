@@ -79,8 +79,8 @@ TEST(Experiment, ResponseShortRunWritesTheReport) {
       EXPECT_NEAR(whole, rise + bus + motion, 1e-6);
       EXPECT_NEAR(t["threshold_to_motion_ms"].get<double>(), bus + motion, 1e-6);
     }
-    EXPECT_TRUE(std::filesystem::exists(out + "/figures/response_" + std::string(names[i]) +
-                                        ".svg"));
+    EXPECT_TRUE(
+        std::filesystem::exists(out + "/figures/response_" + std::string(names[i]) + ".svg"));
     EXPECT_EQ(Slurp(out + "/figures/response_" + std::string(names[i]) + ".svg").rfind("<svg", 0),
               0u);
   }
@@ -126,11 +126,11 @@ TEST(Experiment, ResponseShortRunWritesTheReport) {
                                 csv + "'"},
                      {}, out + ".study.stderr");
   std::this_thread::sleep_for(std::chrono::seconds(1));
-  ChildProcess replay(BinPath("tentacle-replay"),
-                      {z["rig"]["recording"].get<std::string>(), "--topics",
-                       "tentacle/actuation/motor_state", "--start", "12", "--domain", "93",
-                       "--log-level", "warn"},
-                      {}, out + ".replay.stderr");
+  ChildProcess replay(
+      BinPath("tentacle-replay"),
+      {z["rig"]["recording"].get<std::string>(), "--topics", "tentacle/actuation/motor_state",
+       "--start", "12", "--domain", "93", "--log-level", "warn"},
+      {}, out + ".replay.stderr");
   const auto study_status = study.Wait(std::chrono::seconds(120));
   ASSERT_TRUE(study_status.has_value()) << "the study did not finish";
   EXPECT_EQ(*study_status, 0) << Slurp(out + ".study.stderr");

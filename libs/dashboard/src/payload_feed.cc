@@ -2,9 +2,8 @@
 
 #include <cstring>
 
-#include <fastdds/rtps/common/SerializedPayload.h>
-
 #include "healthPubSubTypes.h"
+#include "tentacle/transport/decode.h"
 #include "tentacle/transport/health_translate.h"
 #include "tentacle/transport/msg_traits.h"
 #include "tentacle/transport/qos_table.h"
@@ -14,26 +13,12 @@ namespace {
 
 namespace topic = transport::topic;
 
-template <class T>
-bool Decode(const std::uint8_t* data, std::size_t size, T& out) {
-  if (size < 4 || size > (1u << 20)) return false;
-  typename transport::MsgTraits<T>::PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size));
-  std::memcpy(payload.data, data, size);
-  payload.length = static_cast<std::uint32_t>(size);
-  try {
-    return type.deserialize(&payload, &out);
-  } catch (...) {  // fastcdr throws on a payload shorter than the type
-    return false;
-  }
-}
-
 template <class T, class F>
 FeedResult DecodeAnd(const std::uint8_t* data, std::size_t size, F&& use) {
   // One per thread: the types hold fixed arrays only (bounded strings and sequences), decoded
   // in place.
   thread_local T sample;
-  if (!Decode(data, size, sample)) return FeedResult::kUndecodable;
+  if (!transport::DecodePayload(data, size, sample)) return FeedResult::kUndecodable;
   use(sample);
   return FeedResult::kFed;
 }

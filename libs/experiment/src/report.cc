@@ -66,19 +66,19 @@ std::string ResponseMarkdown(const nlohmann::json& response) {
   for (const nlohmann::json& c : response["configurations"]) {
     const std::string name = c["name"];
     md += "### " + name + "\n\n" + c["description"].get<std::string>() + ". " +
-          std::to_string(c["complete"].get<int>()) + " of " +
-          std::to_string(c["trials"].size()) + " trials complete";
+          std::to_string(c["complete"].get<int>()) + " of " + std::to_string(c["trials"].size()) +
+          " trials complete";
     if (c["incomplete"].get<int>() > 0) {
       md += " (the others: what the analysis did not see is in report.json)";
     }
     md += "; the rig's run: " + c["rig"].value("summary", std::string("-")) + ".\n\n";
-    md += "| interval | ours: mean ± SD | p50 | p99 | min–max | paper |\n|---|---|---|---|---|---|\n";
+    md +=
+        "| interval | ours: mean ± SD | p50 | p99 | min–max | paper |\n|---|---|---|---|---|---|\n";
     for (const auto& [interval, what] : ResponseIntervals()) {
       const nlohmann::json& s = c["intervals"][interval];
       if (s["n"].get<int>() == 0) continue;
-      md += "| " + what + " | " + MeanSd(s) + " | " + Fixed(s["p50"]) + " | " +
-            Fixed(s["p99"]) + " | " + Fixed(s["min"]) + "–" + Fixed(s["max"]) + " | " +
-            PaperCell(interval) + " |\n";
+      md += "| " + what + " | " + MeanSd(s) + " | " + Fixed(s["p50"]) + " | " + Fixed(s["p99"]) +
+            " | " + Fixed(s["min"]) + "–" + Fixed(s["max"]) + " | " + PaperCell(interval) + " |\n";
     }
     md += "\n![" + name + "](figures/response_" + name + ".svg)\n\n";
     for (const char* interval : {"threshold_to_bus", "threshold_to_motion", "onset_to_motion"}) {
@@ -92,9 +92,12 @@ std::string ResponseMarkdown(const nlohmann::json& response) {
       md += "- " + what + ": " + Fixed(mean) + " ms on average, ";
       const double paper_low = kPaperResponseMeanMs - kPaperResponseSdMs;
       const double paper_high = kPaperResponseMeanMs + kPaperResponseSdMs;
-      if (mean < paper_low) md += "below the paper's 77 ± 19 ms band";
-      else if (mean > paper_high) md += "above the paper's 77 ± 19 ms band";
-      else md += "within the paper's 77 ± 19 ms band";
+      if (mean < paper_low)
+        md += "below the paper's 77 ± 19 ms band";
+      else if (mean > paper_high)
+        md += "above the paper's 77 ± 19 ms band";
+      else
+        md += "within the paper's 77 ± 19 ms band";
       md += "; ";
       if (mean < kOptimalLowMs) {
         md += Fixed(kOptimalLowMs - mean) + " ms short of";
@@ -149,11 +152,13 @@ std::string ZonesMarkdown(const nlohmann::json& zones) {
     const nlohmann::json& s = zones["latency_ms"][key];
     if (s["n"].get<int>() == 0) continue;
     md += std::string("| ") + what + ": border -> tactor onset, mean ± SD (p99, max), ms | " +
-          MeanSd(s) + " (" + Fixed(s["p99"]) + ", " + Fixed(s["max"]) + "), n = " +
-          std::to_string(s["n"].get<int>()) + " | not measured (its Discussion proposes it) |\n";
+          MeanSd(s) + " (" + Fixed(s["p99"]) + ", " + Fixed(s["max"]) +
+          "), n = " + std::to_string(s["n"].get<int>()) +
+          " | not measured (its Discussion proposes it) |\n";
   }
-  md += "\nConfusion (rows: the reference's zone when the tentacle stopped, columns: the "
-        "answer 0-3):\n\n| actual \\ answer | 0 | 1 | 2 | 3 |\n|---|---|---|---|---|\n";
+  md +=
+      "\nConfusion (rows: the reference's zone when the tentacle stopped, columns: the "
+      "answer 0-3):\n\n| actual \\ answer | 0 | 1 | 2 | 3 |\n|---|---|---|---|---|\n";
   const nlohmann::json& confusion = zones["confusion_actual_by_answer"];
   for (std::size_t a = 0; a < confusion.size(); ++a) {
     md += "| " + std::to_string(a);

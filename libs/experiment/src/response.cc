@@ -6,12 +6,11 @@
 #include <cstring>
 #include <stdexcept>
 
-#include <fastdds/rtps/common/SerializedPayload.h>
-
+#include "scenario_phases.h"
 #include "tentacle/experiment/stats.h"
 #include "tentacle/mcap/reader.h"
 #include "tentacle/random/xoshiro256.h"
-#include "tentacle/transport/msg_traits.h"
+#include "tentacle/transport/decode.h"
 #include "tentacle/transport/qos_table.h"
 
 namespace tentacle::experiment {
@@ -20,23 +19,12 @@ namespace {
 
 constexpr double kRest = 0.02;  // activation at rest (the scenarios' convention)
 
-void AddPhase(config::Scenario& scenario, int channel, const std::string& label, double duration_s,
-              double start, double end) {
-  auto* phase = scenario.add_phases();
-  phase->set_label(label);
-  phase->set_channel(static_cast<std::uint32_t>(channel));
-  phase->set_duration_s(duration_s);
-  phase->set_start_activation(start);
-  phase->set_end_activation(end);
-}
-
 // One channel's timeline, phase after phase: rest fills up to each contraction.
 class Timeline {
  public:
   Timeline(config::Scenario& scenario, int channel) : scenario_(scenario), channel_(channel) {}
   void Phase(const std::string& label, double duration_s, double start, double end) {
-    AddPhase(scenario_, channel_, label, duration_s, start, end);
-    t_ += duration_s;
+    AddPhase(scenario_, channel_, label, duration_s, start, end, &t_);
   }
   void RestUntil(double t_s) {
     if (t_s - t_ > 1e-9) Phase("rest", t_s - t_, kRest, kRest);
@@ -48,19 +36,6 @@ class Timeline {
   int channel_;
   double t_ = 0;
 };
-
-template <class T>
-bool Decode(const std::uint8_t* data, std::size_t size, T& out) {
-  typename transport::MsgTraits<T>::PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size));
-  std::memcpy(payload.data, data, size);
-  payload.length = static_cast<std::uint32_t>(size);
-  try {
-    return type.deserialize(&payload, &out);
-  } catch (...) {
-    return false;
-  }
-}
 
 }  // namespace
 
@@ -78,8 +53,8 @@ const std::vector<ResponseConfiguration>& ResponseConfigurations() {
        1,
        "velocity_law {\n  mode: ONE_CHANNEL\n  limits { slow_margin_deg: 150 }\n}\n"
        "profile_dir: \"${TENTACLE_RUN_DIR}/profiles\"\n"},
-      {"two_channel",
-       "two channels: the biceps coils, the triceps uncoils (the sim rig's default)", 2,
+      {"two_channel", "two channels: the biceps coils, the triceps uncoils (the sim rig's default)",
+       2,
        "velocity_law {\n  mode: TWO_CHANNEL\n  limits { slow_margin_deg: 150 }\n}\n"
        "profile_dir: \"${TENTACLE_RUN_DIR}/profiles\"\n"},
   };
@@ -152,7 +127,9 @@ std::vector<ResponseTrial> AnalyzeResponse(const std::vector<ResponseTrialPlan>&
                                            const std::vector<ActivationSample>& activations,
                                            const std::vector<MotorSample>& motor) {
   std::vector<ResponseTrial> trials;
-  const auto to_ns = [&](double s) { return zero_ns + static_cast<std::int64_t>(std::llround(s * 1e9)); };
+  const auto to_ns = [&](double s) {
+    return zero_ns + static_cast<std::int64_t>(std::llround(s * 1e9));
+  };
   for (std::size_t i = 0; i < plan.size(); ++i) {
     ResponseTrial trial;
     trial.plan = plan[i];
@@ -273,12 +250,13 @@ void ReadResponseSamples(const std::string& mcap_path, std::vector<ActivationSam
   msg::Activation a;
   msg::MotorState m;
   reader.ForEachMessage([&](const mcap::MessageView& view) {
-    if (view.channel_id == activation_channel && Decode(view.data, view.size, a)) {
+    if (view.channel_id == activation_channel &&
+        transport::DecodePayload(view.data, view.size, a)) {
       activations->push_back({a.header().origin_time_ns(), a.intention()});
-    } else if (view.channel_id == motor_channel && Decode(view.data, view.size, m) &&
-               m.motor_id() == 1) {
-      motor->push_back({m.bus_time_ns(), m.goal_write_time_ns(), m.goal_velocity_rad_s(),
-                        m.velocity_rad_s()});
+    } else if (view.channel_id == motor_channel &&
+               transport::DecodePayload(view.data, view.size, m) && m.motor_id() == 1) {
+      motor->push_back(
+          {m.bus_time_ns(), m.goal_write_time_ns(), m.goal_velocity_rad_s(), m.velocity_rad_s()});
     }
     return true;
   });

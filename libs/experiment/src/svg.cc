@@ -33,11 +33,20 @@ std::string XmlEscape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -61,8 +70,8 @@ std::string StackedBars(const std::string& title, const std::vector<std::string>
   const auto x = [&](double v) { return left + plot_w * v / axis_max; };
   const double bottom = top + row_h * static_cast<double>(rows.size());
 
-  std::string svg = "<svg xmlns='http://www.w3.org/2000/svg' width='" + Num(width) +
-                    "' height='" + Num(height) + "' font-family='sans-serif' font-size='11'>\n";
+  std::string svg = "<svg xmlns='http://www.w3.org/2000/svg' width='" + Num(width) + "' height='" +
+                    Num(height) + "' font-family='sans-serif' font-size='11'>\n";
   svg += "<rect width='100%' height='100%' fill='white'/>\n";
   svg += "<text x='" + Num(left) + "' y='20' font-size='14'>" + XmlEscape(title) + "</text>\n";
   double legend_x = left;

@@ -3,17 +3,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
-#include <fastdds/rtps/common/SerializedPayload.h>
-
+#include "scenario_phases.h"
 #include "tentacle/experiment/stats.h"
 #include "tentacle/mcap/reader.h"
 #include "tentacle/random/xoshiro256.h"
-#include "tentacle/transport/msg_traits.h"
+#include "tentacle/transport/decode.h"
 #include "tentacle/transport/qos_table.h"
 
 namespace tentacle::experiment {
@@ -37,17 +35,6 @@ constexpr double kDeliveredFraction = 0.72;
 double Speed(double activation) {
   return kDeliveredFraction * kMaxVelocityRadS *
          std::min(1.0, (activation - kThreshold) / (1.0 - kThreshold));
-}
-
-void Phase(config::Scenario& s, int channel, const std::string& label, double duration_s,
-           double start, double end, double* t) {
-  auto* p = s.add_phases();
-  p->set_label(label);
-  p->set_channel(static_cast<std::uint32_t>(channel));
-  p->set_duration_s(duration_s);
-  p->set_start_activation(start);
-  p->set_end_activation(end);
-  *t += duration_s;
 }
 
 }  // namespace
@@ -85,11 +72,11 @@ ZonePlan PlanZoneTrials(int trials, std::uint64_t seed) {
   s.mutable_object()->set_present(false);
 
   double t0 = 0, t1 = 0;  // the two channels' timelines
-  Phase(s, 0, "rest", 3, kRest, kRest, &t0);
-  Phase(s, 0, "mvc", 3, 1.0, 1.0, &t0);
-  Phase(s, 1, "rest", 9, kRest, kRest, &t1);
-  Phase(s, 1, "mvc", 3, 1.0, 1.0, &t1);
-  Phase(s, 0, "rest", 7, kRest, kRest, &t0);
+  AddPhase(s, 0, "rest", 3, kRest, kRest, &t0);
+  AddPhase(s, 0, "mvc", 3, 1.0, 1.0, &t0);
+  AddPhase(s, 1, "rest", 9, kRest, kRest, &t1);
+  AddPhase(s, 1, "mvc", 3, 1.0, 1.0, &t1);
+  AddPhase(s, 0, "rest", 7, kRest, kRest, &t0);
 
   const std::vector<int> targets = ZoneTargets(trials, seed);
   random::Xoshiro256 rng(seed ^ 0x5a5a5a5aULL);
@@ -102,23 +89,23 @@ ZonePlan PlanZoneTrials(int trials, std::uint64_t seed) {
     // The servo's start (~20 ms) and the 50 ms ramps in and out.
     trial.coil_s = kAimDeg[trial.target_zone] / speed_deg_s + 0.02;
     trial.uncoil_s = trial.coil_s + 2.0;  // the last 150 degrees creep back to rest
-    Phase(s, 0, "rest", 1.0 + 0.5 * rng.Uniform(), kRest, kRest, &t0);
+    AddPhase(s, 0, "rest", 1.0 + 0.5 * rng.Uniform(), kRest, kRest, &t0);
     trial.onset_s = t0;
-    Phase(s, 0, "contract", 0.05, kRest, trial.activation, &t0);
-    Phase(s, 0, "coil", trial.coil_s, trial.activation, trial.activation, &t0);
-    Phase(s, 0, "relax", 0.05, trial.activation, kRest, &t0);
+    AddPhase(s, 0, "contract", 0.05, kRest, trial.activation, &t0);
+    AddPhase(s, 0, "coil", trial.coil_s, trial.activation, trial.activation, &t0);
+    AddPhase(s, 0, "relax", 0.05, trial.activation, kRest, &t0);
     trial.stop_s = t0;
-    Phase(s, 0, "hold", kHoldS, kRest, kRest, &t0);
-    if (t0 > t1) Phase(s, 1, "rest", t0 - t1, kRest, kRest, &t1);
-    Phase(s, 1, "uncoil", 0.05, kRest, trial.activation, &t1);
-    Phase(s, 1, "uncoil", trial.uncoil_s, trial.activation, trial.activation, &t1);
-    Phase(s, 1, "relax", 0.05, trial.activation, kRest, &t1);
-    Phase(s, 1, "rest", 0.5, kRest, kRest, &t1);
-    if (t1 > t0) Phase(s, 0, "rest", t1 - t0, kRest, kRest, &t0);
+    AddPhase(s, 0, "hold", kHoldS, kRest, kRest, &t0);
+    if (t0 > t1) AddPhase(s, 1, "rest", t0 - t1, kRest, kRest, &t1);
+    AddPhase(s, 1, "uncoil", 0.05, kRest, trial.activation, &t1);
+    AddPhase(s, 1, "uncoil", trial.uncoil_s, trial.activation, trial.activation, &t1);
+    AddPhase(s, 1, "relax", 0.05, trial.activation, kRest, &t1);
+    AddPhase(s, 1, "rest", 0.5, kRest, kRest, &t1);
+    if (t1 > t0) AddPhase(s, 0, "rest", t1 - t0, kRest, kRest, &t0);
     plan.trials.push_back(trial);
   }
-  Phase(s, 0, "rest", 1.0, kRest, kRest, &t0);
-  Phase(s, 1, "rest", 1.0, kRest, kRest, &t1);
+  AddPhase(s, 0, "rest", 1.0, kRest, kRest, &t0);
+  AddPhase(s, 1, "rest", 1.0, kRest, kRest, &t1);
   return plan;
 }
 
@@ -202,9 +189,9 @@ std::vector<ZoneTrial> AnalyzeZones(const std::vector<ZoneTrialPlan>& plan, std:
       if (e.event != "on" || e.t_ns < begin || e.t_ns >= end) continue;
       if (e.tactor >= 1 && e.tactor <= kZoneCount) ++trial.onsets_per_tactor[e.tactor - 1];
     }
-    trial.answer = static_cast<int>(std::count_if(trial.onsets_per_tactor.begin(),
-                                                  trial.onsets_per_tactor.end(),
-                                                  [](int n) { return n > 0; }));
+    trial.answer =
+        static_cast<int>(std::count_if(trial.onsets_per_tactor.begin(),
+                                       trial.onsets_per_tactor.end(), [](int n) { return n > 0; }));
     trial.complete = true;
     for (const BorderCrossing& c : crossings) {
       if (c.t_ns < begin || c.t_ns >= end) continue;
@@ -281,17 +268,10 @@ std::vector<RotationSample> ReadRotation(const std::string& mcap_path) {
   }
   std::vector<RotationSample> rotation;
   msg::MotorState m;
-  typename transport::MsgTraits<msg::MotorState>::PubSubType type;
   reader.ForEachMessage([&](const mcap::MessageView& view) {
-    if (view.channel_id != motor_channel) return true;
-    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(view.size));
-    std::memcpy(payload.data, view.data, view.size);
-    payload.length = static_cast<std::uint32_t>(view.size);
-    try {
-      if (type.deserialize(&payload, &m) && m.motor_id() == 1) {
-        rotation.push_back({m.bus_time_ns(), m.rotation_deg()});
-      }
-    } catch (...) {
+    if (view.channel_id == motor_channel && transport::DecodePayload(view.data, view.size, m) &&
+        m.motor_id() == 1) {
+      rotation.push_back({m.bus_time_ns(), m.rotation_deg()});
     }
     return true;
   });

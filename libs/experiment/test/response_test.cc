@@ -131,9 +131,9 @@ TEST(ResponseAnalysis, ReadsEachIntervalOffTheSamples) {
 }
 
 TEST(Svg, StackedBarsAreAnSvgDocumentWithEveryRow) {
-  const std::string svg = StackedBars("a <title>", {"one", "two"},
-                                      {{"trial 1", {40, 1, 7}}, {"trial 2", {55, 1}}}, "ms",
-                                      {{58, 96, 77, "paper 77 ± 19 ms"}});
+  const std::string svg =
+      StackedBars("a <title>", {"one", "two"}, {{"trial 1", {40, 1, 7}}, {"trial 2", {55, 1}}},
+                  "ms", {{58, 96, 77, "paper 77 ± 19 ms"}});
   EXPECT_EQ(svg.rfind("<svg", 0), 0u);
   EXPECT_NE(svg.find("a &lt;title&gt;"), std::string::npos);
   EXPECT_NE(svg.find("trial 2"), std::string::npos);

@@ -149,26 +149,29 @@ namespace {
 bool SharedMemoryFits(TransportKind kind, const std::string& dir) {
   const DeadSegments dead = RemoveDeadSegments(dir);
   if (dead.removed > 0) {
-    spdlog::info("removed {} shared-memory segment(s) of dead Fast DDS processes from {} ({:.1f} MB)",
-                 dead.removed, dir, static_cast<double>(dead.bytes) / 1e6);
+    spdlog::info(
+        "removed {} shared-memory segment(s) of dead Fast DDS processes from {} ({:.1f} MB)",
+        dead.removed, dir, static_cast<double>(dead.bytes) / 1e6);
   }
   const std::int64_t free_bytes = SharedMemoryFree(dir);
   const auto need = static_cast<std::int64_t>(2 * kSharedMemoryPerParticipant);
   if (free_bytes >= need) return true;
   const std::string room =
-      free_bytes < 0 ? dir + " cannot be read"
-                     : fmt::format("{} has {:.1f} MB free, less than the {:.0f} MB one participant's "
-                                   "shared memory needs with room for the next",
-                                   dir, static_cast<double>(free_bytes) / 1e6,
-                                   static_cast<double>(need) / 1e6);
+      free_bytes < 0
+          ? dir + " cannot be read"
+          : fmt::format(
+                "{} has {:.1f} MB free, less than the {:.0f} MB one participant's "
+                "shared memory needs with room for the next",
+                dir, static_cast<double>(free_bytes) / 1e6, static_cast<double>(need) / 1e6);
   if (kind == TransportKind::kShm) {
     throw TransportError("transport 'shm': " + room +
                          "; free or enlarge it (mount -o remount,size=256m " + dir +
                          "; docker run --shm-size=256m), or use --transport loopback");
   }
-  spdlog::warn("{}: this process talks over UDP only (the same topics, higher latency); free or "
-               "enlarge it (mount -o remount,size=256m {}; docker run --shm-size=256m)",
-               room, dir);
+  spdlog::warn(
+      "{}: this process talks over UDP only (the same topics, higher latency); free or "
+      "enlarge it (mount -o remount,size=256m {}; docker run --shm-size=256m)",
+      room, dir);
   return false;
 }
 

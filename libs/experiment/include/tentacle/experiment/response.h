@@ -17,7 +17,7 @@ namespace tentacle::experiment {
 
 /// One configuration of the rig the trials run on.
 struct ResponseConfiguration {
-  std::string name;            ///< "one_channel_biceps", ...
+  std::string name;  ///< "one_channel_biceps", ...
   std::string description;
   int channels = 1;            ///< EMG channels the user drives (1: the biceps only)
   std::string control_config;  ///< tentacle-control's configuration (text format)
@@ -30,11 +30,11 @@ const std::vector<ResponseConfiguration>& ResponseConfigurations();
 
 struct ResponseTrialPlan {
   int index = 0;
-  int channel = 0;       ///< the EMG channel that contracts (1: the triceps, uncoiling)
-  double onset_s = 0;    ///< contraction start, s after the session's time zero
-  double rise_s = 0;     ///< from rest to the peak, linear
-  double peak = 0;       ///< activation at the peak (fraction of the MVC)
-  double hold_s = 0;     ///< at the peak
+  int channel = 0;     ///< the EMG channel that contracts (1: the triceps, uncoiling)
+  double onset_s = 0;  ///< contraction start, s after the session's time zero
+  double rise_s = 0;   ///< from rest to the peak, linear
+  double peak = 0;     ///< activation at the peak (fraction of the MVC)
+  double hold_s = 0;   ///< at the peak
 };
 
 struct ResponsePlan {
@@ -54,7 +54,7 @@ struct ActivationSample {
   std::int64_t origin_ns = 0;  ///< the EMG sample's acquisition time (header.origin_time_ns)
   bool intention = false;
 };
-struct MotorSample {  ///< the coiling servo's (motor 1)
+struct MotorSample {               ///< the coiling servo's (motor 1)
   std::int64_t bus_ns = 0;         ///< bus_time_ns
   std::int64_t goal_write_ns = 0;  ///< goal_write_time_ns (0: none since the last sample)
   double goal_rad_s = 0;

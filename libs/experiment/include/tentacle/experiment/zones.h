@@ -55,8 +55,8 @@ struct RotationSample {  ///< motor 1's state
 };
 struct TactorEvent {  ///< one row of the band simulator's log
   std::int64_t t_ns = 0;
-  int tactor = 0;           ///< 1..3
-  std::string event;        ///< "on", "change", "off"
+  int tactor = 0;     ///< 1..3
+  std::string event;  ///< "on", "change", "off"
   int intensity = 0;
 };
 
@@ -75,9 +75,9 @@ std::vector<BorderCrossing> ReferenceCrossings(const std::vector<RotationSample>
 
 struct ZoneTrial {
   ZoneTrialPlan plan;
-  int actual_zone = 0;      ///< the reference's zone when the tentacle stopped
+  int actual_zone = 0;  ///< the reference's zone when the tentacle stopped
   double stop_rotation_deg = 0;
-  int answer = 0;           ///< the tactors that started during the coil (a counting participant)
+  int answer = 0;  ///< the tactors that started during the coil (a counting participant)
   std::vector<double> onset_latency_ms;  ///< per border crossed, border -> that tactor's onset
   std::vector<int> crossed_zones;        ///< the zone each of those borders opens
   std::vector<int> onsets_per_tactor;    ///< starts of tactor 1..3 during the coil and the hold

@@ -26,8 +26,8 @@ inline constexpr const char* kSharedMemoryDir = "/dev/shm";
 inline constexpr std::uint64_t kSharedMemoryPerParticipant = 6ull << 20;
 
 struct DeadSegments {
-  int removed = 0;           ///< segments removed (with their lock files)
-  std::uint64_t bytes = 0;   ///< the room they took
+  int removed = 0;          ///< segments removed (with their lock files)
+  std::uint64_t bytes = 0;  ///< the room they took
 };
 
 /// Removes from `dir` every Fast DDS segment ("fastrtps_" and 16 hex digits) whose lock file
