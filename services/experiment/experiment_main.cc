@@ -9,6 +9,7 @@
 #include <sys/utsname.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -88,6 +89,7 @@ json Machine() {
 
 struct Options {
   std::string output, manifest, bin_dir;
+  std::vector<std::string> configurations;  ///< response: these only (empty: all)
   int trials = 30, domain = 79, busy = 0;
   std::uint64_t seed = 1;
 };
@@ -236,6 +238,10 @@ json RunResponse(const Options& o, const fs::path& out) {
   json configurations = json::array();
   const double load_before = LoadAverage();
   for (const ResponseConfiguration& c : ResponseConfigurations()) {
+    if (!o.configurations.empty() && std::find(o.configurations.begin(), o.configurations.end(),
+                                               c.name) == o.configurations.end()) {
+      continue;
+    }
     spdlog::info("response: {} ({} trials, seed {})", c.name, o.trials, o.seed);
     const ResponsePlan plan = PlanResponseTrials(c, o.trials, o.seed);
     std::int64_t zero_ns = 0;
@@ -301,6 +307,11 @@ int main(int argc, char** argv) {
   cli.flags().AddInt("domain", "DDS domain of the rig's runs", &o.domain);
   cli.flags().AddInt("busy", "busy processes beside the rig (a loaded lab computer)", &o.busy);
   cli.flags().AddString("manifest", "the sim rig's launch manifest", &o.manifest);
+  std::string configurations;
+  cli.flags().AddString("configurations",
+                        "response: comma-separated configurations to run (default: all of "
+                        "one_channel_biceps, one_channel_flick, two_channel)",
+                        &configurations);
   if (auto code = cli.Parse(argc, argv)) return *code;
   if (experiments.size() != 1) return cli.UsageError("give one EXPERIMENT: response or zones");
   const std::string experiment = experiments[0];
@@ -312,6 +323,16 @@ int main(int argc, char** argv) {
   if (o.domain < 0 || o.domain > 101) return cli.UsageError("--domain must be in 0..101");
   if (o.busy < 0 || o.busy > 16) return cli.UsageError("--busy must be in 0..16");
   o.seed = static_cast<std::uint64_t>(seed);
+  std::stringstream names(configurations);
+  for (std::string name; std::getline(names, name, ',');) {
+    if (name.empty()) continue;
+    const auto& known = tentacle::experiment::ResponseConfigurations();
+    if (std::none_of(known.begin(), known.end(), [&](const auto& c) { return c.name == name; })) {
+      return cli.UsageError("--configurations: unknown configuration '" + name +
+                            "' (one_channel_biceps, one_channel_flick, two_channel)");
+    }
+    o.configurations.push_back(name);
+  }
 
   const fs::path out(o.output);
   try {

@@ -1,5 +1,7 @@
-// tentacle-experiment, short (domain 93): `response` with two trials in each configuration on the
-// whole sim rig, one run after the other, then `zones` with three trials into the same report.
+// tentacle-experiment, short (domain 93): `response` with two trials in the flick and the
+// two-channel configurations (the paper's one-channel one differs from the two-channel one only
+// in the velocity law's mode, which control's tests cover) on the whole sim rig, one run after
+// the other, then `zones` with three trials into the same report.
 // The report has the structure docs/experiments.md gives and its figures are in range: the
 // envelope's rise from the onset tens of ms, the goal on the bus within a few ms of the crossing
 // (300 ms later in the flick mode), the shaft moving within tens of ms of the goal, the whole the
@@ -36,7 +38,8 @@ TEST(Experiment, ResponseShortRunWritesTheReport) {
   const std::string out = ::testing::TempDir() + "/experiment_" + std::to_string(getpid());
   std::filesystem::remove_all(out);
   ChildProcess tool(BinPath("tentacle-experiment"),
-                    {"response", "--trials", "2", "--seed", "4", "--domain", "93", "--output", out},
+                    {"response", "--trials", "2", "--seed", "4", "--domain", "93", "--output", out,
+                     "--configurations", "one_channel_flick,two_channel"},
                     {}, out + ".stderr");
   const auto status = tool.Wait(std::chrono::seconds(400));
   ASSERT_TRUE(status.has_value()) << "did not finish";
@@ -48,9 +51,9 @@ TEST(Experiment, ResponseShortRunWritesTheReport) {
   ASSERT_TRUE(response["conditions"]["machine"]["cpus"].is_number());
   EXPECT_EQ(response["paper"]["mean_ms"], 77.0);
   const auto& configurations = response["configurations"];
-  ASSERT_EQ(configurations.size(), 3u);
-  const char* names[] = {"one_channel_biceps", "one_channel_flick", "two_channel"};
-  for (std::size_t i = 0; i < 3; ++i) {
+  ASSERT_EQ(configurations.size(), 2u);
+  const char* names[] = {"one_channel_flick", "two_channel"};
+  for (std::size_t i = 0; i < 2; ++i) {
     const nlohmann::json& c = configurations[i];
     SCOPED_TRACE(names[i]);
     EXPECT_EQ(c["name"], names[i]);
@@ -159,7 +162,8 @@ TEST(Experiment, BadCommandLinesExit2) {
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"sideways"}, std::vector<std::string>{},
         std::vector<std::string>{"response", "--trials", "0"},
-        std::vector<std::string>{"response", "--busy", "99"}}) {
+        std::vector<std::string>{"response", "--busy", "99"},
+        std::vector<std::string>{"response", "--configurations", "sideways"}}) {
     ChildProcess tool(BinPath("tentacle-experiment"), args, {}, "/dev/null");
     EXPECT_EQ(tool.Wait(std::chrono::seconds(10)).value_or(-1), 2);
   }
