@@ -3,7 +3,7 @@
 # the check of a folder before a participant uses it. No DDS here.
 find_package(OpenSSL REQUIRED)
 tentacle_cc_library(NAME security SRCS src/pki.cc src/folder.cc
-  DEPS OpenSSL::Crypto tentacle::topic_catalog)
+  DEPS OpenSSL::Crypto tentacle::topic_catalog tentacle::textio)
 
 tentacle_cc_test(NAME security_test SRCS test/pki_test.cc test/folder_test.cc
   DEPS tentacle::security LABELS unit)

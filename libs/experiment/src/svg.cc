@@ -5,7 +5,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "tentacle/textio/lines.h"
+
 namespace tentacle::experiment {
+
+using textio::XmlEscape;
 
 namespace {
 
@@ -28,29 +32,6 @@ double TickStep(double span) {
 }
 
 }  // namespace
-
-std::string XmlEscape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 std::string StackedBars(const std::string& title, const std::vector<std::string>& segment_names,
                         const std::vector<BarRow>& rows, const std::string& unit,

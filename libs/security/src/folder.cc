@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "tentacle/msg/topic_catalog.h"
+#include "tentacle/textio/lines.h"
 
 namespace tentacle::security {
 namespace fs = std::filesystem;
@@ -81,28 +82,7 @@ const std::vector<Shipped>& ShippedTable() {
 
 std::string Basename(const std::string& command) { return fs::path(command).filename().string(); }
 
-std::string Escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
+std::string Escape(const std::string& text) { return textio::XmlEscape(text); }
 
 std::string ReadFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);

@@ -56,6 +56,12 @@ TEST(Lines, IntegersAreParsedWhole) {
   }
 }
 
+TEST(Lines, XmlEscapeEscapesMarkupAndQuotes) {
+  EXPECT_EQ(XmlEscape("a <b> & \"c\""), "a &lt;b&gt; &amp; &quot;c&quot;");
+  EXPECT_EQ(XmlEscape("tentacle/emg/raw"), "tentacle/emg/raw");
+  EXPECT_EQ(XmlEscape(""), "");
+}
+
 TEST(Lines, QuoteIsShortAndPrintable) {
   EXPECT_EQ(Quote("ab\x01"), "'ab?'");
   EXPECT_EQ(Quote("abcdef", 3), "'abc...'");

@@ -23,7 +23,4 @@ std::string StackedBars(const std::string& title, const std::vector<std::string>
                         const std::vector<BarRow>& rows, const std::string& unit,
                         const std::vector<Band>& bands);
 
-/// `text` with &, <, > and " escaped for XML.
-std::string XmlEscape(const std::string& text);
-
 }  // namespace tentacle::experiment

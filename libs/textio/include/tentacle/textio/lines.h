@@ -32,6 +32,10 @@ bool ParseInteger(std::string_view field, long* value);
 /// control characters shown as '?', so a binary file cannot garble a terminal.
 std::string Quote(std::string_view text, std::size_t max_chars = 40);
 
+/// `text` with &, <, > and " escaped, for XML text and attribute values (the governance and
+/// permissions documents, the report's SVG figures).
+std::string XmlEscape(std::string_view text);
+
 /// The lines of a text held in memory, numbered from 1, without their '\n' or "\r\n"; a final
 /// '\n' does not start another line, and a UTF-8 byte order mark is not part of the first line.
 class LineReader {
