@@ -6,7 +6,7 @@
 // detector's slope and threshold); the health table lists the five services alive; the contact
 // is shown; and tentacle-haptics, killed (SIGKILL) mid-run, turns GONE on the page within
 // a second. The launcher restarts it, as its manifest says. The screenshot is
-// build/web-dashboard.png.
+// build/web-dashboard.png. A run whose rig itself fell behind is run once more (see the test).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -19,6 +19,7 @@
 #include <sstream>
 #include <thread>
 
+#include "json_file.h"
 #include "process.h"
 #include "tentacle/textio/lines.h"
 #include "web_check.h"
@@ -59,8 +60,11 @@ std::int64_t UnixMs() {
       .count();
 }
 
-TEST(WebDashboard, TheLiveRigOnThePageAndAKilledServiceTurnsGone) {
-  const std::string dir = ::testing::TempDir() + "/web_dashboard_" + std::to_string(getpid());
+// One run of the rig with the page watching it; the check's report, and the rig's own summary in
+// *summary (empty when it wrote none).
+nlohmann::json RunOnce(int attempt, nlohmann::json* summary) {
+  const std::string dir = ::testing::TempDir() + "/web_dashboard_" + std::to_string(getpid()) +
+                          "_" + std::to_string(attempt);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   // The board's stream starts 3 s after the launch: the grasp's coil 13.5 s later.
@@ -75,7 +79,10 @@ TEST(WebDashboard, TheLiveRigOnThePageAndAKilledServiceTurnsGone) {
                       {"WEB_PORT=0", "RECORDINGS_DIR=" + dir}, dir + "/launch.stderr");
   const std::string url =
       WaitForWebUrl([&] { return Joined(launch.AllLines()); }, std::chrono::seconds(30));
-  ASSERT_FALSE(url.empty()) << Joined(launch.AllLines());
+  if (url.empty()) {
+    ADD_FAILURE() << "no URL from tentacle-web: " << Joined(launch.AllLines());
+    return nlohmann::json::object();
+  }
 
   const std::string killed_file = dir + "/haptics-killed-at";
   const std::string screenshot = std::string(TENTACLE_BINARY_DIR) + "/web-dashboard.png";
@@ -110,11 +117,34 @@ TEST(WebDashboard, TheLiveRigOnThePageAndAKilledServiceTurnsGone) {
   // Inside the check's window, before the coil.
   std::this_thread::sleep_for(std::chrono::seconds(9));
   const pid_t haptics = ChildNamed(launch.pid(), "tentacle-haptic");
-  ASSERT_GT(haptics, 0) << "no tentacle-haptics under the launcher";
-  ASSERT_EQ(::kill(haptics, SIGKILL), 0);
+  if (haptics <= 0 || ::kill(haptics, SIGKILL) != 0) {
+    ADD_FAILURE() << "no tentacle-haptics under the launcher to kill";
+  }
   std::ofstream(killed_file) << UnixMs() << "\n";
+  nlohmann::json report = check.get();
+  launch.Stop(std::chrono::seconds(15));
+  *summary = ReadJsonFile(dir + "/summary.json").value_or(nlohmann::json::object());
+  return report;
+}
 
-  const nlohmann::json report = check.get();
+// The page is judged beside a healthy rig: when the check fails and the rig itself missed
+// deadlines in steady state (the machine, not the page, fell behind: a fresh-clone CI run's rig
+// had 929 misses and EMG->bus p50 1.0 ms instead of 0.2, its page 0.3 redraws/s), it runs once
+// more, as sim_rig_test does after a stall of the machine.
+TEST(WebDashboard, TheLiveRigOnThePageAndAKilledServiceTurnsGone) {
+  nlohmann::json report, summary;
+  for (int attempt = 1; attempt <= 2; ++attempt) {
+    report = RunOnce(attempt, &summary);
+    if (::testing::Test::HasFatalFailure()) return;
+    const bool failed = !report.value("failures", nlohmann::json::array()).empty();
+    const int misses = summary.value("deadline_misses_steady_state", 0);
+    if (!failed || misses == 0 || attempt == 2) break;
+    std::printf(
+        "run %d: the page's check failed (%s) while the rig itself missed %d deadlines in "
+        "steady state (EMG->bus p50 %.2f ms): the machine fell behind, run again\n",
+        attempt, report["failures"].dump().c_str(), misses,
+        summary.value("emg_to_bus_latency_ms", nlohmann::json::object()).value("p50", 0.0));
+  }
   std::printf("%s\n", report.dump().c_str());
   EXPECT_TRUE(report["failures"].empty()) << report["failures"].dump(2);
   EXPECT_GE(report.value("frames_per_s", 0.0), 20.0);
@@ -125,8 +155,7 @@ TEST(WebDashboard, TheLiveRigOnThePageAndAKilledServiceTurnsGone) {
   EXPECT_GE(report.value("contacts", 0), 1) << "the grasp's contact on the page";
   EXPECT_GT(report["series_total"].value("motor.1.slope", 0), 0) << "the detector's slope";
   EXPECT_GT(report["series_total"].value("motor.1.threshold", 0), 0);
-  EXPECT_TRUE(std::filesystem::exists(screenshot));
-  launch.Stop(std::chrono::seconds(15));
+  EXPECT_TRUE(std::filesystem::exists(std::string(TENTACLE_BINARY_DIR) + "/web-dashboard.png"));
 }
 
 }  // namespace
