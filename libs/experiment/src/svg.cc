@@ -36,7 +36,11 @@ double TickStep(double span) {
 std::string StackedBars(const std::string& title, const std::vector<std::string>& segment_names,
                         const std::vector<BarRow>& rows, const std::string& unit,
                         const std::vector<Band>& bands) {
-  const double left = 150, right = 30, top = 60, row_h = 14, width = 900;
+  // Room for the longest row label (about 6.2 px per character at 11 px sans-serif).
+  std::size_t label_chars = 0;
+  for (const BarRow& row : rows) label_chars = std::max(label_chars, row.label.size());
+  const double left = std::max(150.0, 16 + 6.2 * static_cast<double>(label_chars));
+  const double right = 30, top = 60, row_h = 14, width = 900 + left - 150;
   const double plot_w = width - left - right;
   const double height = top + row_h * static_cast<double>(rows.size()) + 70;
   double max_total = 1e-9;
