@@ -30,6 +30,7 @@
 #include "tentacle/experiment/svg.h"
 #include "tentacle/experiment/zones.h"
 #include "tentacle/process/child.h"
+#include "tentacle/textio/lines.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -52,11 +53,10 @@ std::string SelfDir() {
   return fs::path(self).parent_path().string();
 }
 
+// The file's text, "" when it cannot be read (the callers check what they parse).
 std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+  std::string text, error;
+  return tentacle::textio::ReadWholeFile(path, &text, &error) ? text : std::string();
 }
 
 void WriteFile(const fs::path& path, const std::string& text) {
